@@ -1,0 +1,91 @@
+// oris pose / oris measure: pose a rigged face, write a mesh or an image, print lip dimensions.
+
+#include <algorithm>
+#include <sstream>
+
+#include "cli/common.h"
+#include "rig/measure.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::cli {
+namespace {
+
+std::string lower_ext(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+std::string dims_text(const nlohmann::json& lips) {
+    std::ostringstream s;
+    s.setf(std::ios::fixed);
+    s.precision(2);
+    for (auto it = lips["mm"].begin(); it != lips["mm"].end(); ++it)
+        s << "  " << it.key() << " = " << it.value().get<double>() << '\n';
+    return s.str();
+}
+
+}  // namespace
+
+void add_pose_command(CLI::App& app, Report& report) {
+    auto* cmd = app.add_subcommand("pose", "pose a rigged face and write a mesh (obj, ply, off, stl) or an image (png)");
+    struct Opts {
+        std::string rig, set, out, view = "front";
+        bool show_muscles = false;
+        int width = 640, height = 480;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("--rig", o->rig, "rig file (from oris rig place)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--set", o->set, "contractions, e.g. zygomatic_major_l=0.8,jaw=0.4");
+    cmd->add_option("-o,--output", o->out, "output .png, .obj, .ply, .off or .stl")->required();
+    cmd->add_option("--view", o->view, "front, profile or three-quarter (images)")->capture_default_str();
+    cmd->add_flag("--show-muscles", o->show_muscles, "draw each muscle from attachment to insertion (images)");
+    cmd->add_option("--width", o->width, "image width")->capture_default_str()->check(CLI::Range(16, 8192));
+    cmd->add_option("--height", o->height, "image height")->capture_default_str()->check(CLI::Range(16, 8192));
+    cmd->callback([o, &report] {
+        const std::string ext = lower_ext(o->out);
+        const bool image = ext == ".png";
+        if (!image && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl")
+            throw InvalidInput("-o: '" + o->out + "': expected a .png, .obj, .ply, .off or .stl file");
+        const auto view = render::parse_view(o->view);  // checked before any work
+        const auto face = rig::load_rigged_face(o->rig);
+        const Activations a = parse_set(o->set, face.rig);
+        const rig::Deformer deformer(face.rig, face.mesh);
+        const auto posed = deformer.pose(a);
+        if (image) {
+            render::Renderer renderer(o->width, o->height);
+            render::write_png(o->out, render_face(renderer, face, posed, view, o->show_muscles));
+        } else {
+            rig::write_mesh(o->out, face.mesh, posed);
+        }
+        const auto lips = lip_json(face.rig, posed, face.mesh.positions);
+        nlohmann::json set = nlohmann::json::object();
+        for (int i = 0; i < kActuatorCount; ++i)
+            if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
+        report.summary = {{"command", "pose"}, {"output", o->out}, {"contractions", set}, {"lips", lips}};
+        report.lines.push_back("wrote " + o->out);
+        report.lines.push_back(dims_text(lips));
+    });
+}
+
+void add_measure_command(CLI::App& app, Report& report) {
+    auto* cmd = app.add_subcommand("measure", "print the lip dimensions of a rigged face, at rest or posed");
+    struct Opts {
+        std::string rig, set;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("--rig", o->rig, "rig file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--set", o->set, "contractions, e.g. orbicularis_oris=1");
+    cmd->callback([o, &report] {
+        const auto face = rig::load_rigged_face(o->rig);
+        const Activations a = parse_set(o->set, face.rig);
+        const rig::Deformer deformer(face.rig, face.mesh);
+        const auto posed = deformer.pose(a);
+        const auto lips = lip_json(face.rig, posed, face.mesh.positions);
+        report.summary = {{"command", "measure"}, {"rig", o->rig}, {"lips", lips}};
+        report.lines.push_back("lip dimensions of " + face.rig.id + " (mm):");
+        report.lines.push_back(dims_text(lips));
+    });
+}
+
+}  // namespace oris::cli

@@ -1,0 +1,129 @@
+#include "cli/common.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <numbers>
+#include <sstream>
+
+#include "rig/measure.h"
+#include "rig/vocab/errors.h"
+
+#ifndef ORIS_SOURCE_DIR
+#define ORIS_SOURCE_DIR "."
+#endif
+
+namespace oris::cli {
+
+std::filesystem::path samples_dir() {
+    if (const char* env = std::getenv("ORIS_SAMPLES")) return env;
+    return std::filesystem::path(ORIS_SOURCE_DIR) / "samples";
+}
+
+Activations parse_set(const std::string& spec, const rig::Rig& rig) {
+    Activations a;
+    std::stringstream ss(spec);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        if (item.empty()) continue;
+        const auto eq = item.find('=');
+        if (eq == std::string::npos)
+            throw InvalidInput("--set: '" + item + "': expected name=value");
+        const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+        const auto id = find_actuator(name);
+        if (!id) {
+            std::string names;
+            for (auto n : kActuatorNames) names += (names.empty() ? "" : ", ") + std::string(n);
+            throw InvalidInput("--set: '" + name + "' is not a muscle (known: " + names + ")");
+        }
+        double v = 0;
+        std::size_t used = 0;
+        try {
+            v = std::stod(value, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != value.size() || value.empty() || !std::isfinite(v))
+            throw InvalidInput("--set: " + name + ": '" + value + "' is not a number");
+        const auto r = rig.clamp(id->value);
+        if (v < r[0] || v > r[1]) {
+            std::ostringstream m;
+            m << "--set: " << name << "=" << value << " is out of range [" << r[0] << ", " << r[1] << "]";
+            throw InvalidInput(m.str());
+        }
+        a[id->value] = v;
+    }
+    return a;
+}
+
+render::Image render_face(render::Renderer& renderer,
+                          const rig::RiggedFace& face,
+                          const std::vector<glm::dvec3>& positions,
+                          render::View view,
+                          bool show_muscles) {
+    render::RenderMesh rm;
+    rm.positions = positions;
+    rm.triangles = rig::triangulate(face.mesh);
+    rm.regions.reserve(positions.size());
+    for (auto r : face.rig.labels.region) rm.regions.push_back(static_cast<render::Region>(r));
+    render::RenderOptions opt;
+    opt.view = view;
+    const auto& lm = face.rig.landmarks;
+    const auto& rest = face.mesh.positions;
+    const glm::dvec3 eyes = 0.5 * (rest[static_cast<std::size_t>(lm[36])] + rest[static_cast<std::size_t>(lm[45])]);
+    const glm::dvec3 chin = rest[static_cast<std::size_t>(lm[8])];
+    opt.target = 0.5 * (eyes + chin);
+    opt.radius = 0.95 * face.rig.face_scale_mm;
+    if (show_muscles) {
+        for (const auto& m : face.rig.linear) {
+            const bool mouth = m.lip_side != rig::LipSide::Upper || m.name.rfind("levator", 0) == 0;
+            opt.segments.push_back({m.attachment, m.insertion,
+                                    mouth ? glm::vec3(0.95f, 0.25f, 0.2f) : glm::vec3(0.25f, 0.55f, 1.0f)});
+        }
+        // The sphincter as its ellipse in the face plane.
+        const auto& oo = face.rig.orbicularis;
+        const auto& fr = face.rig.frame;
+        constexpr int kSteps = 32;
+        for (int i = 0; i < kSteps; ++i) {
+            const double t0 = 2 * std::numbers::pi * i / kSteps, t1 = 2 * std::numbers::pi * (i + 1) / kSteps;
+            auto pt = [&](double t) {
+                return oo.centre + oo.semi_axes.x * std::cos(t) * fr.x + oo.semi_axes.y * std::sin(t) * fr.y;
+            };
+            opt.segments.push_back({pt(t0), pt(t1), glm::vec3(1.0f, 0.8f, 0.2f)});
+        }
+    }
+    return renderer.render(rm, opt);
+}
+
+nlohmann::json lip_json(const rig::Rig& rig,
+                        const std::vector<glm::dvec3>& posed,
+                        const std::vector<glm::dvec3>& rest) {
+    const auto m = rig::measure_lips_full(rig, posed, rest);
+    nlohmann::json mm, norm;
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const auto d = static_cast<LipDim>(i);
+        const std::string name(kLipDimNames[static_cast<std::size_t>(i)]);
+        mm[name + "_mm"] = *m.mm[d];
+        norm[name] = *m.normalised[d];
+    }
+    return {{"mm", mm}, {"normalised", norm}, {"face_scale_mm", rig.face_scale_mm}};
+}
+
+render::Image contact_sheet(const std::vector<render::Image>& images, int columns) {
+    render::Image sheet;
+    if (images.empty()) return sheet;
+    const int w = images[0].width, h = images[0].height, gap = 4;
+    const int n = static_cast<int>(images.size());
+    const int rows = (n + columns - 1) / columns;
+    sheet.width = columns * w + (columns + 1) * gap;
+    sheet.height = rows * h + (rows + 1) * gap;
+    sheet.rgb.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 235);
+    for (int i = 0; i < n; ++i) {
+        const int ox = gap + (i % columns) * (w + gap), oy = gap + (i / columns) * (h + gap);
+        for (int y = 0; y < h; ++y)
+            std::copy_n(&images[static_cast<std::size_t>(i)].rgb[static_cast<std::size_t>(y) * w * 3], w * 3,
+                        &sheet.rgb[(static_cast<std::size_t>(oy + y) * sheet.width + ox) * 3]);
+    }
+    return sheet;
+}
+
+}  // namespace oris::cli

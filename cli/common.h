@@ -1,0 +1,52 @@
+#pragma once
+// Shared pieces of the oris front end: options every command has, parsing of contraction lists,
+// rendering a posed face. Only the front end prints or picks files.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "render/render.h"
+#include "rig/deform.h"
+#include "rig/rig_io.h"
+
+namespace oris::cli {
+
+//! What a command reports: printed as JSON on stdout with --json, else as text lines.
+struct Report {
+    nlohmann::json summary = nlohmann::json::object();
+    std::vector<std::string> lines;
+};
+
+//! Parses "name=value,name=value" into contractions; checks each name and range against the rig.
+//! \throw oris::InvalidInput naming the entry ("--set: 'zygomatic_majr' is not a muscle ...").
+Activations parse_set(const std::string& spec, const rig::Rig& rig);
+
+//! Renders `positions` (the rig's cut mesh) with the rig's regions; muscles as segments if asked.
+render::Image render_face(render::Renderer& renderer,
+                          const rig::RiggedFace& face,
+                          const std::vector<glm::dvec3>& positions,
+                          render::View view,
+                          bool show_muscles);
+
+//! Lip dimensions as JSON: {"width_mm": ..., ...} and normalised {"width": ...}.
+nlohmann::json lip_json(const rig::Rig& rig,
+                        const std::vector<glm::dvec3>& posed,
+                        const std::vector<glm::dvec3>& rest);
+
+//! Pastes images into a grid (all the same size), with a gap.
+render::Image contact_sheet(const std::vector<render::Image>& images, int columns);
+
+//! Adds the commands; each returns through the callback set on its subcommand.
+void add_rig_command(CLI::App& app, Report& report);
+void add_pose_command(CLI::App& app, Report& report);
+void add_measure_command(CLI::App& app, Report& report);
+void add_demo_command(CLI::App& app, Report& report);
+
+//! The folder with the bundled samples: $ORIS_SAMPLES, else the source tree's samples/.
+std::filesystem::path samples_dir();
+
+}  // namespace oris::cli

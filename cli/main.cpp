@@ -1,0 +1,67 @@
+// oris: expressive visual speech on a geometric muscle face. One program, many subcommands.
+// Exit codes: 0 success, 1 failure, 2 usage error.
+
+#include <exception>
+#include <iostream>
+
+#include "cli/common.h"
+#include "rig/vocab/errors.h"
+
+namespace {
+
+void print_nested(const std::exception& e, int depth = 0) {
+    std::cerr << (depth == 0 ? "oris: error: " : "  because: ") << e.what() << '\n';
+    try {
+        std::rethrow_if_nested(e);
+    } catch (const std::exception& inner) {
+        print_nested(inner, depth + 1);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"oris: expressive visual speech on a geometric muscle face"};
+    app.require_subcommand(1);
+    app.set_version_flag("--version", "oris 0.1.0");
+    bool json = false;
+    app.add_flag("--json", json, "print a machine-readable summary on stdout");
+    oris::cli::Report report;
+    oris::cli::add_rig_command(app, report);
+    oris::cli::add_pose_command(app, report);
+    oris::cli::add_measure_command(app, report);
+    oris::cli::add_demo_command(app, report);
+    // --json works after any subcommand too.
+    for (auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+        sub->add_flag("--json", json, "print a machine-readable summary on stdout");
+        for (auto* subsub : sub->get_subcommands([](CLI::App*) { return true; }))
+            subsub->add_flag("--json", json, "print a machine-readable summary on stdout");
+    }
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    } catch (const oris::InvalidInput& e) {
+        print_nested(e);
+        if (json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        return 1;
+    } catch (const std::exception& e) {
+        print_nested(e);
+        if (json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        return 1;
+    }
+    if (json) {
+        report.summary["ok"] = true;
+        std::cout << report.summary.dump(2) << '\n';
+    } else {
+        for (const auto& l : report.lines) std::cout << l << '\n';
+    }
+    return 0;
+}

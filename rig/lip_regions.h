@@ -1,0 +1,42 @@
+#pragma once
+//! \file The lip line and the lip regions of a mesh (MODEL.md section 2.4): where the lips part,
+//! the cut along a fused contact line, and the per-vertex side labels used for trimming.
+
+#include <optional>
+#include <vector>
+
+#include "rig/landmarks.h"
+#include "rig/mesh.h"
+#include "rig/rig.h"
+
+namespace oris::rig {
+
+//! The lip line as two arcs from corner 60 to corner 64 (both arcs start and end at the corners).
+struct LipLine {
+    std::vector<int> upper;
+    std::vector<int> lower;
+    bool fused = false;  //!< the arcs share interior vertices: the lips are welded along them
+};
+
+//! Finds the lip line: along `explicit_loop` (a closed vertex loop, e.g. from --lip-line) when
+//! given, else along the mesh edges through the inner-lip landmarks 60..67.
+//! \throw oris::InvalidInput when no lip line can be identified (naming what was missing).
+LipLine find_lip_line(const Mesh& mesh,
+                      const Landmarks& lm,
+                      const Frame& frame,
+                      const std::optional<std::vector<int>>& explicit_loop);
+
+//! Cuts the mesh open along a fused lip line: every shared interior vertex of the line gets a
+//! copy, appended after the existing vertices, which takes the lower-lip faces. Updates `line`
+//! (lower arc on the copies), `lm` (65-67 on the copies) and returns the cut records.
+std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm, const Frame& frame);
+
+//! Per-vertex labels: lower-lip weight (geodesic side of the lip line, ramped within
+//! `corner_radius_mm` of the corners), the mouth interior behind the lip line, the eyes, the lips.
+VertexLabels label_vertices(const Mesh& mesh,
+                            const LipLine& line,
+                            const Landmarks& lm,
+                            const Frame& frame,
+                            double corner_radius_mm);
+
+}  // namespace oris::rig

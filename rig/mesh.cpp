@@ -1,0 +1,229 @@
+#include "rig/mesh.h"
+
+// OpenMesh needs its IO header before the kernel header.
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::rig {
+namespace {
+
+struct MeshTraits : OpenMesh::DefaultTraits {
+    using Point = OpenMesh::Vec3d;
+    using Normal = OpenMesh::Vec3d;
+};
+using OMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
+
+std::string lower_ext(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+bool is_mesh_ext(const std::string& e) {
+    return e == ".obj" || e == ".ply" || e == ".off" || e == ".stl";
+}
+
+// OpenMesh silently skips what it cannot parse; count the vertices the file declares so a
+// truncated or garbled file is caught instead of yielding a partial mesh.
+long declared_obj_vertices(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    long n = 0;
+    std::string line;
+    while (std::getline(in, line))
+        if (line.size() > 2 && line[0] == 'v' && (line[1] == ' ' || line[1] == '\t')) ++n;
+    return n;
+}
+
+// OBJ lines OpenMesh would accept but misread: a vertex with fewer than 3 numbers.
+void check_obj_syntax(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::string line;
+    int line_no = 0;
+    long vertices = 0;
+    while (std::getline(in, line)) {
+        ++line_no;
+        if (line.size() < 2) continue;
+        std::istringstream ss(line);
+        std::string tag;
+        ss >> tag;
+        if (tag == "v") {
+            double x, y, z;
+            if (!(ss >> x >> y >> z))
+                throw IoError(path.string() + ":" + std::to_string(line_no) +
+                              ": vertex line needs three numbers: '" + line + "'");
+            ++vertices;
+        } else if (tag == "f") {
+            std::string tok;
+            int corners = 0;
+            while (ss >> tok) {
+                ++corners;
+                long idx = 0;
+                try {
+                    idx = std::stol(tok.substr(0, tok.find('/')));
+                } catch (const std::exception&) {
+                    throw IoError(path.string() + ":" + std::to_string(line_no) +
+                                  ": face index is not a number: '" + tok + "'");
+                }
+                if (idx == 0 || (idx > 0 && idx > vertices) || (idx < 0 && -idx > vertices))
+                    throw InvalidInput(path.string() + ":" + std::to_string(line_no) +
+                                       ": face references vertex " + std::to_string(idx) +
+                                       ", but only " + std::to_string(vertices) +
+                                       " vertices are defined before it");
+            }
+            if (corners < 3)
+                throw IoError(path.string() + ":" + std::to_string(line_no) +
+                              ": a face needs at least 3 vertices");
+        }
+    }
+}
+
+}  // namespace
+
+LengthUnit parse_unit(const std::string& name) {
+    static const std::map<std::string, double> units = {
+        {"mm", 1.0}, {"cm", 10.0}, {"dm", 100.0}, {"m", 1000.0}, {"in", 25.4}};
+    auto it = units.find(name);
+    if (it == units.end())
+        throw InvalidInput("unit: '" + name + "' is not a length unit (expected mm, cm, dm, m or in)");
+    return LengthUnit{it->first, it->second};
+}
+
+Mesh read_mesh(const std::filesystem::path& path, const LengthUnit& unit) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw IoError(path.string() + ": no such mesh file");
+    const std::string ext = lower_ext(path);
+    if (!is_mesh_ext(ext))
+        throw IoError(path.string() + ": unsupported mesh format '" + ext +
+                      "' (expected .obj, .ply, .off or .stl)");
+    if (ext == ".obj") check_obj_syntax(path);
+
+    OMesh om;
+    OpenMesh::IO::Options opt;
+    // OpenMesh prints warnings about skipped lines to its own log stream; we check results instead.
+    omerr().disable();
+    omlog().disable();
+    const bool ok = OpenMesh::IO::read_mesh(om, path.string(), opt);
+    if (!ok) throw IoError(path.string() + ": cannot parse mesh file");
+    if (om.n_vertices() == 0) throw IoError(path.string() + ": mesh has no vertices");
+    if (om.n_faces() == 0) throw InvalidInput(path.string() + ": mesh has no faces");
+    if (ext == ".obj") {
+        const long declared = declared_obj_vertices(path);
+        // OpenMesh appends copies of vertices that make a face non-manifold; the original ones
+        // keep their order, so only fewer vertices than declared is an error.
+        if (static_cast<long>(om.n_vertices()) < declared)
+            throw IoError(path.string() + ": read " + std::to_string(om.n_vertices()) +
+                          " vertices but the file declares " + std::to_string(declared));
+    }
+
+    Mesh mesh;
+    mesh.unit = unit;
+    mesh.source = path.string();
+    mesh.positions.reserve(om.n_vertices());
+    for (auto vh : om.vertices()) {
+        const auto& p = om.point(vh);
+        const glm::dvec3 q(p[0] * unit.mm, p[1] * unit.mm, p[2] * unit.mm);
+        if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+            throw InvalidInput(path.string() + ": vertex " + std::to_string(vh.idx()) +
+                               " has a non-finite coordinate");
+        mesh.positions.push_back(q);
+    }
+    mesh.faces.reserve(om.n_faces());
+    for (auto fh : om.faces()) {
+        std::vector<int> f;
+        for (auto vh : om.fv_range(fh)) f.push_back(vh.idx());
+        mesh.faces.push_back(std::move(f));
+    }
+    return mesh;
+}
+
+void write_mesh(const std::filesystem::path& path,
+                const Mesh& mesh,
+                const std::vector<glm::dvec3>& positions) {
+    const std::string ext = lower_ext(path);
+    if (!is_mesh_ext(ext))
+        throw InvalidInput(path.string() + ": not a mesh format (expected .obj, .ply, .off or .stl)");
+    if (positions.size() != mesh.positions.size())
+        throw InvalidInput(path.string() + ": " + std::to_string(positions.size()) +
+                           " positions for a mesh of " + std::to_string(mesh.positions.size()) +
+                           " vertices");
+    OMesh om;
+    std::vector<OMesh::VertexHandle> vh;
+    vh.reserve(positions.size());
+    const double inv = 1.0 / mesh.unit.mm;
+    for (const auto& p : positions) vh.push_back(om.add_vertex(OMesh::Point(p.x * inv, p.y * inv, p.z * inv)));
+    omerr().disable();
+    for (const auto& f : mesh.faces) {
+        std::vector<OMesh::VertexHandle> fv;
+        for (int v : f) fv.push_back(vh[static_cast<std::size_t>(v)]);
+        om.add_face(fv);  // a face OpenMesh refuses (non-manifold) is reported below
+    }
+    if (om.n_faces() != mesh.faces.size())
+        throw IoError(path.string() + ": " + std::to_string(mesh.faces.size() - om.n_faces()) +
+                      " faces are non-manifold and cannot be written");
+    replace_file_atomically(path, [&](const std::filesystem::path& tmp) {
+        OpenMesh::IO::Options opt;
+        opt += OpenMesh::IO::Options::Binary;  // PLY/STL binary; OBJ and OFF ignore it
+        if (lower_ext(tmp) == ".obj" || lower_ext(tmp) == ".off") opt = OpenMesh::IO::Options();
+        if (!OpenMesh::IO::write_mesh(om, tmp.string(), opt, 10))
+            throw IoError(path.string() + ": cannot write mesh");
+    });
+}
+
+std::vector<std::array<int, 3>> triangulate(const Mesh& mesh) {
+    std::vector<std::array<int, 3>> tris;
+    tris.reserve(mesh.faces.size() * 2);
+    for (const auto& f : mesh.faces)
+        for (std::size_t k = 1; k + 1 < f.size(); ++k) tris.push_back({f[0], f[k], f[k + 1]});
+    return tris;
+}
+
+std::vector<std::array<int, 2>> unique_edges(const Mesh& mesh) {
+    std::vector<std::array<int, 2>> e;
+    for (const auto& f : mesh.faces)
+        for (std::size_t k = 0; k < f.size(); ++k) {
+            int a = f[k], b = f[(k + 1) % f.size()];
+            if (a > b) std::swap(a, b);
+            e.push_back({a, b});
+        }
+    std::sort(e.begin(), e.end());
+    e.erase(std::unique(e.begin(), e.end()), e.end());
+    return e;
+}
+
+Mesh subdivide_midpoint(const Mesh& mesh) {
+    Mesh out;
+    out.unit = mesh.unit;
+    out.source = mesh.source + " (subdivided)";
+    out.positions = mesh.positions;
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+        auto key = std::minmax(a, b);
+        auto it = mid.find(key);
+        if (it != mid.end()) return it->second;
+        const int id = static_cast<int>(out.positions.size());
+        out.positions.push_back(0.5 * (mesh.positions[a] + mesh.positions[b]));
+        mid.emplace(key, id);
+        return id;
+    };
+    for (const auto& t : triangulate(mesh)) {
+        const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+        out.faces.push_back({t[0], ab, ca});
+        out.faces.push_back({ab, t[1], bc});
+        out.faces.push_back({ca, bc, t[2]});
+        out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
+}  // namespace oris::rig

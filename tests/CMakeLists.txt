@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where tests find the bundled samples and test data.
+set(ORIS_TEST_DEFS ORIS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples" ORIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+add_executable(rig_test
+  rig/mesh_test.cpp
+  rig/rig_io_test.cpp
+  rig/place_test.cpp
+  rig/deform_test.cpp
+  rig/measure_test.cpp)
+target_link_libraries(rig_test PRIVATE oris::rig GTest::gtest_main oris_warnings)
+target_compile_definitions(rig_test PRIVATE ${ORIS_TEST_DEFS})
+target_include_directories(rig_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(rig_test PRIVATE -Wno-maybe-uninitialized)
+gtest_discover_tests(rig_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rig)
+
+add_subdirectory(render)
+
+# The command line, end to end: exit codes, --json, error messages, outputs.
+add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env ORIS=$<TARGET_FILE:oris>
+         SAMPLES=${PROJECT_SOURCE_DIR}/samples DATA=${PROJECT_SOURCE_DIR}/tests/data
+         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
+set_tests_properties(cli_test PROPERTIES LABELS cli TIMEOUT 600)
+
+# Layering rules (STYLE.md 1), checked mechanically.
+add_test(NAME layering_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})

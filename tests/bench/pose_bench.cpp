@@ -1,0 +1,76 @@
+// Posing speed: all 25 muscles and the jaw active, on both bundled faces and on a subdivided
+// MakeHuman head of about 100,000 vertices. Run: build/tests/bench/bench_pose
+
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "rig/deform.h"
+#include "rig/landmarks.h"
+#include "rig/place.h"
+
+namespace {
+
+using namespace oris;
+
+struct Bench {
+    rig::Placement placed;
+    std::unique_ptr<rig::Deformer> deformer;
+};
+
+std::unique_ptr<Bench> make(const std::string& face, const std::string& file, const std::string& unit,
+                            const std::string& lip_line, int subdivisions) {
+    const std::string dir = std::string(ORIS_SAMPLES_DIR) + "/" + face + "/";
+    auto mesh = rig::read_mesh(dir + file, rig::parse_unit(unit));
+    const auto lm = rig::read_landmarks(dir + "landmarks.json", mesh.vertex_count());
+    // Subdivision appends vertices, so the landmark (original) ids stay valid.
+    for (int i = 0; i < subdivisions; ++i) mesh = rig::subdivide_midpoint(mesh);
+    rig::PlaceOptions po;
+    if (!lip_line.empty()) {
+        po.lip_line = rig::read_vertex_loop(dir + lip_line);
+        if (subdivisions > 0) po.lip_line.reset();  // the loop's edges were split: trace it again
+    }
+    auto b = std::make_unique<Bench>();
+    b->placed = rig::place_rig(mesh, lm, po);
+    b->deformer = std::make_unique<rig::Deformer>(b->placed.rig, b->placed.mesh);
+    return b;
+}
+
+void run(benchmark::State& state, const Bench& b) {
+    Activations a;
+    for (int i = 0; i < kActuatorCount; ++i) a[i] = 0.6;
+    std::vector<glm::dvec3> out;
+    for (auto _ : state) {
+        b.deformer->pose(a, out);
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    std::size_t support = 0;
+    for (int id = 1; id < kActuatorCount; ++id) support += b.deformer->basis(id).vertex.size();
+    state.counters["vertices"] = static_cast<double>(out.size());
+    state.counters["basis_entries"] = static_cast<double>(support + b.placed.rig.jaw.weight_vertices.size());
+    state.SetItemsProcessed(state.iterations());
+}
+
+void BM_PoseMediaPipe(benchmark::State& state) {
+    static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 0);
+    run(state, *b);
+}
+void BM_PoseMakeHuman(benchmark::State& state) {
+    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
+    run(state, *b);
+}
+void BM_PoseMakeHumanSubdivided100k(benchmark::State& state) {
+    // The quad head triangulates to 8,508 triangles; two midpoint subdivisions give ~68k faces
+    // and ~100k vertices... one more level is too many, so subdivide twice and report the count.
+    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 2);
+    run(state, *b);
+}
+
+BENCHMARK(BM_PoseMediaPipe)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoseMakeHuman)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoseMakeHumanSubdivided100k)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

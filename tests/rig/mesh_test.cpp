@@ -1,0 +1,117 @@
+// Mesh reading and writing: units, vertex order, formats, and bad files.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "rig/landmarks.h"
+#include "rig/mesh.h"
+#include "rig/vocab/errors.h"
+#include "support/faces.h"
+
+namespace oris::rig {
+namespace {
+
+constexpr double kRoundTripTolMm = 1e-6;  // OBJ/OFF text keeps about 10 digits
+
+std::filesystem::path tmp_dir() {
+    auto p = std::filesystem::temp_directory_path() / ("oris_mesh_test_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(p);
+    return p;
+}
+
+void write_text(const std::filesystem::path& p, const std::string& s) { std::ofstream(p) << s; }
+
+template <class E, class F>
+std::string message_of(F&& f) {
+    try {
+        f();
+    } catch (const E& e) {
+        return e.what();
+    }
+    return "(no exception)";
+}
+
+TEST(Mesh, BundledMeshesLoadInMillimetres) {
+    const auto mp = read_mesh(test::samples() / "mediapipe/canonical_face_model_open_mouth.obj", parse_unit("cm"));
+    EXPECT_EQ(mp.vertex_count(), 468);
+    EXPECT_EQ(mp.face_count(), 880);
+    EXPECT_NEAR(mp.positions[0].y, -34.06404, 1e-9);  // file: v 0.000000 -3.406404 5.979507 (cm)
+    const auto mh = read_mesh(test::samples() / "makehuman/makehuman_head_y5.9.obj", parse_unit("dm"));
+    EXPECT_EQ(mh.vertex_count(), 4278);
+    EXPECT_EQ(mh.face_count(), 4254);
+    EXPECT_EQ(mh.faces[0].size(), 4u) << "quads are kept";
+    EXPECT_NEAR(mh.positions[0].x, -34.92, 1e-9);  // v -0.3492 ... (dm)
+}
+
+TEST(Mesh, WriteReadRoundTripKeepsOrderAndUnit) {
+    const auto m = read_mesh(test::samples() / "makehuman/makehuman_head_y5.9.obj", parse_unit("dm"));
+    auto moved = m.positions;
+    for (auto& p : moved) p += glm::dvec3(1.0, -2.0, 0.5);
+    for (const char* ext : {".obj", ".ply", ".off"}) {
+        SCOPED_TRACE(ext);
+        const auto path = tmp_dir() / (std::string("rt") + ext);
+        write_mesh(path, m, moved);
+        const auto back = read_mesh(path, parse_unit("dm"));
+        ASSERT_EQ(back.vertex_count(), m.vertex_count());
+        ASSERT_EQ(back.faces, m.faces);
+        for (std::size_t v = 0; v < moved.size(); ++v)
+            ASSERT_NEAR(glm::length(back.positions[v] - moved[v]), 0.0, kRoundTripTolMm) << v;
+        EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+    }
+}
+
+TEST(Mesh, SubdivisionQuadruplesTriangles) {
+    const auto m = read_mesh(test::samples() / "mediapipe/canonical_face_model_open_mouth.obj", parse_unit("cm"));
+    const auto s = subdivide_midpoint(m);
+    EXPECT_EQ(s.face_count(), 4 * static_cast<int>(triangulate(m).size()));
+    EXPECT_EQ(s.vertex_count(), m.vertex_count() + static_cast<int>(unique_edges(m).size()));
+    for (int v = 0; v < m.vertex_count(); ++v) ASSERT_EQ(s.positions[static_cast<std::size_t>(v)], m.positions[static_cast<std::size_t>(v)]);
+}
+
+TEST(MeshErrors, BadFilesNameTheFileAndTheProblem) {
+    const auto d = tmp_dir();
+    EXPECT_NE(message_of<IoError>([&] { read_mesh(d / "missing.obj", parse_unit("cm")); }).find("missing.obj"),
+              std::string::npos);
+    write_text(d / "short_vertex.obj", "v 1 2 3\nv 1 2\nf 1 2 1\n");
+    const auto m1 = message_of<IoError>([&] { read_mesh(d / "short_vertex.obj", parse_unit("cm")); });
+    EXPECT_NE(m1.find("short_vertex.obj:2"), std::string::npos) << m1;
+    write_text(d / "bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    const auto m2 = message_of<InvalidInput>([&] { read_mesh(d / "bad_index.obj", parse_unit("cm")); });
+    EXPECT_NE(m2.find("bad_index.obj:4"), std::string::npos) << m2;
+    write_text(d / "no_faces.obj", "v 0 0 0\nv 1 0 0\n");
+    EXPECT_THROW(read_mesh(d / "no_faces.obj", parse_unit("cm")), InvalidInput);
+    write_text(d / "garbage.ply", "this is not a ply file\n");
+    EXPECT_THROW(read_mesh(d / "garbage.ply", parse_unit("cm")), IoError);
+    write_text(d / "mesh.xyz", "1 2 3\n");
+    EXPECT_THROW(read_mesh(d / "mesh.xyz", parse_unit("cm")), IoError);
+    EXPECT_THROW(parse_unit("furlong"), InvalidInput);
+    // Truncated PLY: header promises more than the body has.
+    write_text(d / "truncated.ply",
+               "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+               "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n");
+    EXPECT_ANY_THROW(read_mesh(d / "truncated.ply", parse_unit("cm")));
+}
+
+TEST(LandmarkErrors, BadLandmarkFilesNameTheField) {
+    const auto d = tmp_dir();
+    write_text(d / "count.json", R"({"scheme": "ibug68", "vertices": [1, 2, 3]})");
+    EXPECT_NE(message_of<InvalidInput>([&] { read_landmarks(d / "count.json", 100); }).find("expected 68"), std::string::npos);
+    std::string v = "[";
+    for (int i = 0; i < 68; ++i) v += std::to_string(i == 10 ? 500 : (i == 62 ? -1 : i)) + (i < 67 ? "," : "]");
+    write_text(d / "range.json", R"({"scheme": "ibug68", "vertices": )" + v + "}");
+    const auto m = message_of<InvalidInput>([&] { read_landmarks(d / "range.json", 100); });
+    EXPECT_NE(m.find("vertices[10]"), std::string::npos) << m;
+    std::string v2 = "[";
+    for (int i = 0; i < 68; ++i) v2 += std::to_string(i == 62 ? -1 : i) + (i < 67 ? "," : "]");
+    write_text(d / "missing.json", R"({"scheme": "ibug68", "vertices": )" + v2 + "}");
+    const auto m2 = message_of<InvalidInput>([&] { read_landmarks(d / "missing.json", 100); });
+    EXPECT_NE(m2.find("62"), std::string::npos) << m2;
+    write_text(d / "scheme.json", R"({"scheme": "mediapipe", "vertices": []})");
+    EXPECT_NE(message_of<InvalidInput>([&] { read_landmarks(d / "scheme.json", 100); }).find("scheme"), std::string::npos);
+    write_text(d / "broken.json", R"({"scheme": )");
+    EXPECT_THROW(read_landmarks(d / "broken.json", 100), IoError);
+}
+
+}  // namespace
+}  // namespace oris::rig

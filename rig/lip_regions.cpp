@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <functional>
 #include <map>
 #include <numeric>
 #include <queue>
@@ -181,11 +182,7 @@ LipLine find_lip_line(const Mesh& mesh,
     std::set<int> up(line.upper.begin() + 1, line.upper.end() - 1);
     int shared = 0;
     for (std::size_t k = 1; k + 1 < line.lower.size(); ++k) shared += up.count(line.lower[k]) ? 1 : 0;
-    line.fused = shared > 0;
-    if (line.fused && shared != static_cast<int>(up.size()))
-        throw InvalidInput("lip line: the lips share " + std::to_string(shared) + " of " +
-                           std::to_string(up.size()) +
-                           " contact vertices; a lip line is either fully open or fully fused");
+    line.fused = shared > 0;  // fused along those vertices (the rest may be open)
     return line;
 }
 
@@ -193,32 +190,33 @@ std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm,
     std::vector<LipCutVertex> cuts;
     if (!line.fused) return cuts;
     const Adjacency adj = build_adjacency(mesh);
-    const auto& path = line.upper;  // == lower, interior vertices shared
+    const std::set<int> lower_set(line.lower.begin() + 1, line.lower.end() - 1);
+    const auto& path = line.upper;
     std::map<int, int> copy_of;
     for (std::size_t k = 1; k + 1 < path.size(); ++k) {
         const int v = path[k];
+        if (!lower_set.count(v)) continue;  // this stretch of the lips is open already
         const int prev = path[k - 1], next = path[k + 1];
         const auto& fs = adj.vfaces[static_cast<std::size_t>(v)];
-        // Group the faces around v into fans that touch across edges not on the lip line.
+        // Group the faces around v into fans joined across edges (v, w) that are not on the
+        // contact line; the line's two edges at v separate the upper fan from the lower one.
         std::vector<int> parent(fs.size());
         std::iota(parent.begin(), parent.end(), 0);
-        auto find = [&](int i) {
-            while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-            return i;
+        std::function<int(int)> find = [&](int i) {
+            return parent[static_cast<std::size_t>(i)] == i ? i : parent[static_cast<std::size_t>(i)] = find(parent[static_cast<std::size_t>(i)]);
+        };
+        auto neighbours_of_v = [&](const std::vector<int>& f) {
+            const auto it = std::find(f.begin(), f.end(), v);
+            const std::size_t iv = static_cast<std::size_t>(it - f.begin());
+            return std::array<int, 2>{f[(iv + 1) % f.size()], f[(iv + f.size() - 1) % f.size()]};
         };
         for (std::size_t i = 0; i < fs.size(); ++i)
             for (std::size_t j = i + 1; j < fs.size(); ++j) {
-                const auto& a = mesh.faces[static_cast<std::size_t>(fs[i])];
-                const auto& b = mesh.faces[static_cast<std::size_t>(fs[j])];
-                for (int w : a) {
-                    if (w == v || w == prev || w == next) continue;
-                    if (std::find(b.begin(), b.end(), w) == b.end()) continue;
-                    // shared edge (v, w)? both faces contain v and w; check adjacency in a
-                    const auto it = std::find(a.begin(), a.end(), v);
-                    const std::size_t iv = static_cast<std::size_t>(it - a.begin());
-                    if (a[(iv + 1) % a.size()] == w || a[(iv + a.size() - 1) % a.size()] == w)
+                const auto a = neighbours_of_v(mesh.faces[static_cast<std::size_t>(fs[i])]);
+                const auto b = neighbours_of_v(mesh.faces[static_cast<std::size_t>(fs[j])]);
+                for (int w : a)
+                    if (w != prev && w != next && (w == b[0] || w == b[1]))
                         parent[static_cast<std::size_t>(find(static_cast<int>(i)))] = find(static_cast<int>(j));
-                }
             }
         std::map<int, std::vector<int>> fans;
         for (std::size_t i = 0; i < fs.size(); ++i) fans[find(static_cast<int>(i))].push_back(fs[i]);
@@ -246,8 +244,10 @@ std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm,
         copy_of[v] = copy;
         cuts.push_back({v, lower});
     }
-    for (int& v : line.lower)
+    for (std::size_t k = 1; k + 1 < line.lower.size(); ++k) {
+        int& v = line.lower[k];
         if (copy_of.count(v)) v = copy_of[v];
+    }
     for (int p : {65, 66, 67}) {
         auto& v = lm.vertex[static_cast<std::size_t>(p)];
         if (copy_of.count(v)) v = copy_of[v];

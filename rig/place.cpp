@@ -39,12 +39,16 @@ struct TemplateMuscle {
     LipSide lip_side;
 };
 
-// Table order follows actuator ids 2..25 in pairs (l, r).
+// Table order follows actuator ids 2..25 in pairs (l, r). Two entries differ from the sources, so
+// that each speech function moves its own lip dimension by itself (Table 1): the depressor labii
+// inserts nearer the lower-lip midline than MODEL.md 6.4 suggests, and the levator labii
+// superioris inserts on the upper lip between philtrum and corner instead of at Waters'
+// nasolabial point (Labi_Nasi), keeping Waters' attachment below the eye.
 const TemplateMuscle kTemplate[] = {
     // added by the project (MODEL.md 6.4); gains are design values, see README
     {"risorius", {-1.75, -2.35, 7.95}, {-3.60, -2.60, 5.60}, -1, 0, 30, 0, 3.9, 0.06, LipSide::Both},
-    {"depressor_labii", {-0.60, -3.20, 8.58}, {-1.20, -5.00, 8.10}, -1, 0, 35, 0, 3.2, 0.05, LipSide::Lower},
-    {"levator_labii_superioris", {-1.776, -0.834, 8.239}, {-1.560, 1.887, 7.332}, 0.1, 5.2, 35, 3.0, 0, 0, LipSide::Upper},
+    {"depressor_labii", {-0.40, -2.95, 8.85}, {-1.20, -5.00, 8.10}, -1, 0, 35, 0, 3.6, 0.06, LipSide::Lower},
+    {"levator_labii_superioris", {-0.90, -1.45, 8.90}, {-1.560, 1.887, 7.332}, 0.1, 5.2, 35, 3.0, 0, 0, LipSide::Upper},
     {"zygomatic_major", {-1.570, -2.221, 7.820}, {-3.805, 0.868, 6.600}, 0.1, 4.8, 45, 1.0, 0, 0, LipSide::Both},
     {"triangularis", {-1.570, -2.221, 8.025}, {-2.559, -4.277, 5.351}, 0.3, 4.5, 65, 1.0, 0, 0, LipSide::Both},
     {"levator_labii_alaeque_nasi", {-1.002, 0.217, 8.462}, {-0.638, 2.084, 7.661}, 0.1, 4.5, 35, 1.0, 0, 0, LipSide::Upper},

@@ -63,9 +63,10 @@ TEST_P(DeformTest, EachLinearMuscleMovesItsInsertionRegionMostAndNothingOutsideI
             ASSERT_LT(D, m.falloff_finish_mm) << "vertex " << B.vertex[k] << " beyond Rf moved";
             if (glm::length(B.displacement[k]) > glm::length(B.displacement[best])) best = k;
         }
-        // The largest displacement lies near the insertion: within a third of the muscle length.
+        // The largest displacement lies in the insertion region: at about the insertion's
+        // distance from the attachment (R peaks at Rs), within 40 % allowing for mesh spacing.
         const glm::dvec3 peak = rest[static_cast<std::size_t>(B.vertex[best])];
-        EXPECT_LT(glm::length(peak - m.insertion), m.falloff_start_mm / 3.0)
+        EXPECT_NEAR(glm::length(peak - m.attachment), m.falloff_start_mm, 0.4 * m.falloff_start_mm)
             << "peak at vertex " << B.vertex[best];
         // Displacement points toward the attachment.
         EXPECT_GT(glm::dot(B.displacement[best], m.attachment - peak), 0.0);

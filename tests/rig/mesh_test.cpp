@@ -12,7 +12,9 @@
 namespace oris::rig {
 namespace {
 
-constexpr double kRoundTripTolMm = 1e-6;  // OBJ/OFF text keeps about 10 digits
+// OpenMesh's readers parse coordinates as single-precision floats: about 1e-7 relative, i.e.
+// well under 1e-4 mm on a head.
+constexpr double kFileTolMm = 1e-4;
 
 std::filesystem::path tmp_dir() {
     auto p = std::filesystem::temp_directory_path() / ("oris_mesh_test_" + std::to_string(::getpid()));
@@ -36,12 +38,12 @@ TEST(Mesh, BundledMeshesLoadInMillimetres) {
     const auto mp = read_mesh(test::samples() / "mediapipe/canonical_face_model_open_mouth.obj", parse_unit("cm"));
     EXPECT_EQ(mp.vertex_count(), 468);
     EXPECT_EQ(mp.face_count(), 880);
-    EXPECT_NEAR(mp.positions[0].y, -34.06404, 1e-9);  // file: v 0.000000 -3.406404 5.979507 (cm)
+    EXPECT_NEAR(mp.positions[0].y, -34.06404, kFileTolMm);  // file: v 0.000000 -3.406404 5.979507 (cm)
     const auto mh = read_mesh(test::samples() / "makehuman/makehuman_head_y5.9.obj", parse_unit("dm"));
     EXPECT_EQ(mh.vertex_count(), 4278);
     EXPECT_EQ(mh.face_count(), 4254);
     EXPECT_EQ(mh.faces[0].size(), 4u) << "quads are kept";
-    EXPECT_NEAR(mh.positions[0].x, -34.92, 1e-9);  // v -0.3492 ... (dm)
+    EXPECT_NEAR(mh.positions[0].x, -34.92, kFileTolMm);  // v -0.3492 ... (dm)
 }
 
 TEST(Mesh, WriteReadRoundTripKeepsOrderAndUnit) {
@@ -56,7 +58,7 @@ TEST(Mesh, WriteReadRoundTripKeepsOrderAndUnit) {
         ASSERT_EQ(back.vertex_count(), m.vertex_count());
         ASSERT_EQ(back.faces, m.faces);
         for (std::size_t v = 0; v < moved.size(); ++v)
-            ASSERT_NEAR(glm::length(back.positions[v] - moved[v]), 0.0, kRoundTripTolMm) << v;
+            ASSERT_NEAR(glm::length(back.positions[v] - moved[v]), 0.0, kFileTolMm) << v;
         EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
     }
 }

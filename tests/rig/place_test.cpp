@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <set>
 
 #include "rig/lip_regions.h"
@@ -103,18 +105,26 @@ TEST(LipCut, WeldedLipsAreCutOpenAndTheCopiesAppended) {
     const auto& up = open.rig().lip_line_upper;
     const auto& lo = open.rig().lip_line_lower;
     ASSERT_EQ(up.size(), lo.size()) << "the MediaPipe inner contour has as many upper as lower vertices";
+    // Weld all but the vertex next to each corner (welding those would fold the corner's
+    // triangles onto each other): the lips are fused in the middle, open at the corners.
     std::map<int, int> weld;  // lower -> upper
-    for (std::size_t k = 1; k + 1 < lo.size(); ++k) weld[lo[k]] = up[k];
+    for (std::size_t k = 2; k + 2 < lo.size(); ++k) weld[lo[k]] = up[k];
     Mesh welded = mesh;
     for (auto& f : welded.faces)
         for (int& v : f)
             if (weld.count(v)) v = weld[v];
     for (auto& [l, u] : weld) welded.positions[static_cast<std::size_t>(l)] = welded.positions[static_cast<std::size_t>(u)];
+
     Landmarks wlm = lm;
     for (int p : {65, 66, 67}) wlm.vertex[static_cast<std::size_t>(p)] = weld.count(lm[p]) ? weld[lm[p]] : lm[p];
 
+    // The contact as a loop: the upper arc, then the lower arc back (on the welded ids), so the
+    // fused stretch is visited twice; tracing through the landmarks alone is ambiguous there.
+    std::vector<int> loop(up.begin(), up.end());
+    for (std::size_t k = lo.size() - 2; k >= 1; --k) loop.push_back(weld.count(lo[k]) ? weld[lo[k]] : lo[k]);
     PlaceOptions po;
     po.id = "welded";
+    po.lip_line = loop;
     const auto placed = place_rig(welded, wlm, po);
     EXPECT_EQ(placed.rig.lip_cut.size(), weld.size());
     EXPECT_EQ(placed.mesh.vertex_count(), welded.vertex_count() + static_cast<int>(weld.size()));

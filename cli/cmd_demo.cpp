@@ -40,7 +40,7 @@ void add_demo_command(CLI::App& app, Report& report) {
         const fs::path out = o->out;
         fs::create_directories(out);
         render::Renderer renderer(o->width, o->width);
-        nlohmann::json faces = nlohmann::json::array();
+        nlohmann::ordered_json faces = nlohmann::ordered_json::array();
         for (const auto& f : kFaces) {
             const fs::path dir = samples / f.name;
             const fs::path fout = out / f.name;
@@ -68,7 +68,7 @@ void add_demo_command(CLI::App& app, Report& report) {
             }
             // 3. Every actuator alone at full contraction, and a contact sheet of them.
             std::vector<render::Image> tiles;
-            nlohmann::json poses = nlohmann::json::object();
+            nlohmann::ordered_json poses = nlohmann::ordered_json::object();
             for (int id = 0; id < kActuatorCount; ++id) {
                 Activations a;
                 a[id] = face.rig.clamp(id)[1];

@@ -16,7 +16,7 @@ std::string lower_ext(const std::string& path) {
     return e;
 }
 
-std::string dims_text(const nlohmann::json& lips) {
+std::string dims_text(const nlohmann::ordered_json& lips) {
     std::ostringstream s;
     s.setf(std::ios::fixed);
     s.precision(2);
@@ -59,7 +59,7 @@ void add_pose_command(CLI::App& app, Report& report) {
             rig::write_mesh(o->out, face.mesh, posed);
         }
         const auto lips = lip_json(face.rig, posed, face.mesh.positions);
-        nlohmann::json set = nlohmann::json::object();
+        nlohmann::ordered_json set = nlohmann::ordered_json::object();
         for (int i = 0; i < kActuatorCount; ++i)
             if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
         report.summary = {{"command", "pose"}, {"output", o->out}, {"contractions", set}, {"lips", lips}};

@@ -94,11 +94,11 @@ render::Image render_face(render::Renderer& renderer,
     return renderer.render(rm, opt);
 }
 
-nlohmann::json lip_json(const rig::Rig& rig,
+nlohmann::ordered_json lip_json(const rig::Rig& rig,
                         const std::vector<glm::dvec3>& posed,
                         const std::vector<glm::dvec3>& rest) {
     const auto m = rig::measure_lips_full(rig, posed, rest);
-    nlohmann::json mm, norm;
+    nlohmann::ordered_json mm, norm;
     for (int i = 0; i < kLipDimCount; ++i) {
         const auto d = static_cast<LipDim>(i);
         const std::string name(kLipDimNames[static_cast<std::size_t>(i)]);

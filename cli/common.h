@@ -17,7 +17,7 @@ namespace oris::cli {
 
 //! What a command reports: printed as JSON on stdout with --json, else as text lines.
 struct Report {
-    nlohmann::json summary = nlohmann::json::object();
+    nlohmann::ordered_json summary = nlohmann::ordered_json::object();
     std::vector<std::string> lines;
 };
 
@@ -33,7 +33,7 @@ render::Image render_face(render::Renderer& renderer,
                           bool show_muscles);
 
 //! Lip dimensions as JSON: {"width_mm": ..., ...} and normalised {"width": ...}.
-nlohmann::json lip_json(const rig::Rig& rig,
+nlohmann::ordered_json lip_json(const rig::Rig& rig,
                         const std::vector<glm::dvec3>& posed,
                         const std::vector<glm::dvec3>& rest);
 

@@ -50,11 +50,11 @@ int main(int argc, char** argv) {
         return 2;
     } catch (const oris::InvalidInput& e) {
         print_nested(e);
-        if (json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        if (json) std::cout << nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
         return 1;
     } catch (const std::exception& e) {
         print_nested(e);
-        if (json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        if (json) std::cout << nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
         return 1;
     }
     if (json) {

@@ -19,16 +19,21 @@ struct Field {
     const json& j;
     std::string path;  // e.g. "rig.json: muscles[3].clamp"
 
-    [[noreturn]] void fail(const std::string& what) const { throw InvalidInput(path + ": " + what); }
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InvalidInput(path + (path.back() == ':' ? " " : ": ") + what);
+    }
 
     Field operator[](const std::string& key) const {
         if (!j.is_object()) fail("expected an object");
         auto it = j.find(key);
-        if (it == j.end()) throw InvalidInput(path + "." + key + ": missing");
-        return Field{*it, path + "." + key};
+        if (it == j.end()) throw InvalidInput(child(key) + ": missing");
+        return Field{*it, child(key)};
     }
     Field operator[](std::size_t i) const {
         return Field{j.at(i), path + "[" + std::to_string(i) + "]"};
+    }
+    std::string child(const std::string& key) const {
+        return path + (path.back() == ':' ? " " : ".") + key;
     }
     bool has(const std::string& key) const { return j.is_object() && j.contains(key); }
     std::size_t size() const { return j.size(); }
@@ -165,7 +170,7 @@ Rig read_rig(const std::filesystem::path& path) {
     } catch (const json::exception& e) {
         throw IoError(where + ": not valid JSON: " + e.what());
     }
-    Field root{doc, where};
+    Field root{doc, where + ":"};
     if (!doc.is_object()) root.fail("expected a JSON object");
     if (root["format"].string() != "oris-rig") root["format"].fail("expected \"oris-rig\"");
     Rig rig;

@@ -19,10 +19,11 @@ gtest_discover_tests(rig_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rig)
 add_subdirectory(render)
 
 # The command line, end to end: exit codes, --json, error messages, outputs.
-add_test(NAME cli_test COMMAND ${CMAKE_COMMAND} -E env ORIS=$<TARGET_FILE:oris>
-         SAMPLES=${PROJECT_SOURCE_DIR}/samples DATA=${PROJECT_SOURCE_DIR}/tests/data
-         bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh)
-set_tests_properties(cli_test PROPERTIES LABELS cli TIMEOUT 600)
+add_executable(cli_test cli/cli_test.cpp)
+target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)
+target_compile_definitions(cli_test PRIVATE ORIS_BINARY="$<TARGET_FILE:oris>" ORIS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
+add_dependencies(cli_test oris)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
 # Layering rules (STYLE.md 1), checked mechanically.
 add_test(NAME layering_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,5 @@
-// Posing speed: all 25 muscles and the jaw active, on both bundled faces and on a subdivided
-// MakeHuman head of about 100,000 vertices. Run: build/tests/bench/bench_pose
+// Posing speed: all 25 muscles and the jaw active, on both bundled faces and on the MediaPipe
+// face subdivided to about 100,000 vertices. Run: build/tests/bench/bench_pose
 
 #include <benchmark/benchmark.h>
 
@@ -60,16 +60,15 @@ void BM_PoseMakeHuman(benchmark::State& state) {
     static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
     run(state, *b);
 }
-void BM_PoseMakeHumanSubdivided100k(benchmark::State& state) {
-    // The quad head triangulates to 8,508 triangles; two midpoint subdivisions give ~68k faces
-    // and ~100k vertices... one more level is too many, so subdivide twice and report the count.
-    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 2);
+void BM_PoseSubdivided100k(benchmark::State& state) {
+    // The MediaPipe face split 1-to-4 four times: 225,280 triangles, 113,000 vertices.
+    static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 4);
     run(state, *b);
 }
 
 BENCHMARK(BM_PoseMediaPipe)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseMakeHuman)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PoseMakeHumanSubdivided100k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PoseSubdivided100k)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,0 +1,190 @@
+// The oris program end to end: --help everywhere, exit codes (0 ok, 1 failure, 2 usage),
+// --json summaries, error messages that name the file and field, outputs left intact on failure.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+    int code = -1;
+    std::string out, err;
+};
+
+fs::path work() {
+    static const fs::path p = [] {
+        auto d = fs::temp_directory_path() / ("oris_cli_test_" + std::to_string(::getpid()));
+        fs::create_directories(d);
+        return d;
+    }();
+    return p;
+}
+
+Run oris(const std::string& args) {
+    const fs::path err = work() / "stderr.txt";
+    const std::string cmd = std::string(ORIS_BINARY) + " " + args + " 2>" + err.string();
+    Run r;
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::array<char, 4096> buf{};
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+    const int status = pclose(pipe);
+    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    std::ifstream e(err);
+    r.err.assign(std::istreambuf_iterator<char>(e), {});
+    return r;
+}
+
+const std::string kSamples = ORIS_SAMPLES_DIR;
+const std::string kMpMesh = kSamples + "/mediapipe/canonical_face_model_open_mouth.obj";
+const std::string kMpLm = kSamples + "/mediapipe/landmarks.json";
+
+std::string rig_path() {
+    static const std::string p = [] {
+        const std::string out = (work() / "mp.rig.json").string();
+        const auto r = oris("rig place --mesh " + kMpMesh + " --landmarks " + kMpLm + " -o " + out);
+        EXPECT_EQ(r.code, 0) << r.err;
+        return out;
+    }();
+    return p;
+}
+
+TEST(Cli, EverySubcommandHasHelp) {
+    for (const char* sub : {"", "rig", "rig place", "pose", "measure", "demo"}) {
+        SCOPED_TRACE(sub);
+        const auto r = oris(std::string(sub) + " --help");
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find("Usage"), std::string::npos) << r.out;
+    }
+}
+
+TEST(Cli, UsageErrorsExitWith2) {
+    EXPECT_EQ(oris("").code, 2);
+    EXPECT_EQ(oris("no-such-command").code, 2);
+    EXPECT_EQ(oris("pose --rig").code, 2);
+    EXPECT_EQ(oris("rig place --mesh " + kMpMesh).code, 2);  // --landmarks, -o missing
+    EXPECT_EQ(oris("pose --rig " + rig_path() + " -o x.png --width 3").code, 2);
+}
+
+TEST(Cli, RigPlaceWritesARigAndReportsJson) {
+    const std::string out = (work() / "json.rig.json").string();
+    const auto r = oris("rig place --mesh " + kMpMesh + " --landmarks " + kMpLm + " -o " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j["ok"].get<bool>());
+    EXPECT_EQ(j["rig"], out);
+    EXPECT_GT(j["face_scale_mm"].get<double>(), 80.0);
+    EXPECT_TRUE(fs::exists(out));
+}
+
+TEST(Cli, PoseWritesMeshesInTheInputUnitAndOrder) {
+    const std::string obj = (work() / "posed.obj").string();
+    const auto r = oris("pose --rig " + rig_path() + " --set jaw=0.5,orbicularis_oris=0.3 -o " + obj + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["lips"]["mm"]["openness_mm"].get<double>(), 5.0);
+    // Same vertex count as the input, in centimetres: the first vertex (not on the jaw) unchanged.
+    std::ifstream in(obj);
+    std::string line;
+    int vertices = 0;
+    double x = 0, y = 0, z = 0;
+    while (std::getline(in, line))
+        if (line.rfind("v ", 0) == 0) {
+            if (vertices == 1) std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z);
+            ++vertices;
+        }
+    EXPECT_EQ(vertices, 468);
+    EXPECT_NEAR(y, -1.126865, 1e-5);  // input vertex 1: v 0.000000 -1.126865 7.475604 (cm)
+    const std::string ply = (work() / "posed.ply").string();
+    EXPECT_EQ(oris("pose --rig " + rig_path() + " --set risorius_l=1 -o " + ply).code, 0);
+}
+
+TEST(Cli, PoseRendersImagesInEveryView) {
+    for (const char* view : {"front", "profile", "three-quarter"}) {
+        const std::string png = (work() / (std::string("pose_") + view + ".png")).string();
+        const auto r = oris("pose --rig " + rig_path() + " --set zygomatic_major_l=1 --view " + view +
+                            " --show-muscles --width 320 --height 240 -o " + png);
+        ASSERT_EQ(r.code, 0) << r.err;
+        std::ifstream f(png, std::ios::binary);
+        std::array<unsigned char, 8> sig{};
+        f.read(reinterpret_cast<char*>(sig.data()), 8);
+        EXPECT_EQ(sig[1], 'P');
+        EXPECT_EQ(sig[2], 'N');
+        EXPECT_EQ(sig[3], 'G');
+    }
+}
+
+TEST(Cli, MeasurePrintsAllLipDimensions) {
+    const auto r = oris("measure --rig " + rig_path() + " --set orbicularis_oris=1 --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    for (const char* k : {"width_mm", "openness_mm", "outer_height_mm", "upper_raise_mm", "lower_drop_mm",
+                          "corner_raise_r_mm", "corner_raise_l_mm", "protrusion_mm"})
+        EXPECT_TRUE(j["lips"]["mm"].contains(k)) << k;
+    EXPECT_GT(j["lips"]["mm"]["protrusion_mm"].get<double>(), 1.0);
+    EXPECT_LT(j["lips"]["normalised"]["width"].get<double>(), 0.0);
+}
+
+TEST(Cli, BadInputFailsWith1AndNamesTheProblem) {
+    struct Case {
+        std::string args, expect;
+    };
+    const fs::path bad_rig = work() / "bad.rig.json";
+    std::ofstream(bad_rig) << R"({"format": "oris-rig", "version": 1})";
+    const fs::path bad_mesh = work() / "bad.obj";
+    std::ofstream(bad_mesh) << "v 0 0 0\nv 1 0\nf 1 2 3\n";
+    const std::vector<Case> cases = {
+        {"pose --rig " + rig_path() + " --set zygomatic_majr=0.5 -o " + (work() / "x.obj").string(), "zygomatic_majr"},
+        {"pose --rig " + rig_path() + " --set jaw=1.7 -o " + (work() / "x.obj").string(), "out of range"},
+        {"pose --rig " + rig_path() + " --set jaw=abc -o " + (work() / "x.obj").string(), "not a number"},
+        {"pose --rig " + rig_path() + " -o " + (work() / "x.gif").string(), "x.gif"},
+        {"pose --rig " + rig_path() + " --view top -o " + (work() / "x.png").string(), "top"},
+        {"measure --rig " + bad_rig.string(), "bad.rig.json: id"},
+        {"rig place --mesh " + bad_mesh.string() + " --landmarks " + kMpLm + " -o " + (work() / "y.json").string(), "bad.obj:2"},
+        {"rig place --mesh " + kMpMesh + " --landmarks " + kMpLm + " --unit parsec -o " + (work() / "y.json").string(), "parsec"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.args);
+        const auto r = oris(c.args);
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    }
+    EXPECT_FALSE(fs::exists(work() / "x.obj"));
+    EXPECT_FALSE(fs::exists(work() / "y.json"));
+    // --json failures are machine-readable too.
+    const auto r = oris("measure --rig " + bad_rig.string() + " --json");
+    EXPECT_EQ(r.code, 1);
+    EXPECT_FALSE(nlohmann::json::parse(r.out)["ok"].get<bool>());
+}
+
+TEST(Cli, AFailedWriteLeavesTheExistingFileAlone) {
+    const std::string out = (work() / "keep.obj").string();
+    ASSERT_EQ(oris("pose --rig " + rig_path() + " -o " + out).code, 0);
+    const auto before = fs::file_size(out);
+    EXPECT_EQ(oris("pose --rig " + rig_path() + " --set jaw=9 -o " + out).code, 1);
+    EXPECT_EQ(fs::file_size(out), before);
+}
+
+TEST(Cli, DemoPlacesPosesAndRendersBothFaces) {
+    const fs::path out = work() / "demo";
+    const auto r = oris("demo --size 128 -o " + out.string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    ASSERT_EQ(j["faces"].size(), 2u);
+    for (const char* face : {"mediapipe", "makehuman"}) {
+        EXPECT_TRUE(fs::exists(out / face / "rig.json")) << face;
+        EXPECT_TRUE(fs::exists(out / face / "muscles_contact_sheet.png")) << face;
+        EXPECT_TRUE(fs::exists(out / face / "muscle_jaw.png")) << face;
+        EXPECT_TRUE(fs::exists(out / face / "neutral_profile.png")) << face;
+    }
+}
+
+}  // namespace

@@ -53,6 +53,9 @@ function(oris_add_module name)  # one static library per module
   target_link_libraries(oris_${name} PUBLIC oris::vocab ${M_PUBLIC} PRIVATE oris_warnings ${M_PRIVATE})
 endfunction()
 
+# ---- track IO: lip track files, shared by capture (writes) and fit (reads); no mesh code ----
+oris_add_module(trackio SOURCES rig/track_io.cpp PRIVATE nlohmann_json::nlohmann_json)
+
 # ---- rig: mesh, landmarks, muscle placement, deformation, lip measurement --------------------
 oris_add_module(rig
   SOURCES
@@ -75,14 +78,27 @@ oris_add_module(render
 find_package(PNG REQUIRED)
 target_link_libraries(oris_render PRIVATE PNG::PNG)
 
+# ---- pipeline modules: each folder's CMakeLists.txt adds its library (oris_add_module), and
+# may add front-end sources and libraries to the oris program through the global properties
+# ORIS_CLI_SOURCES / ORIS_CLI_LIBS (cli/registry.h lets a cmd_*.cpp register itself).
+foreach(module capture fit library)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
+
 # ---- command-line front end ------------------------------------------------------------------
+get_property(ORIS_CLI_MODULE_SOURCES GLOBAL PROPERTY ORIS_CLI_SOURCES)
+get_property(ORIS_CLI_MODULE_LIBS GLOBAL PROPERTY ORIS_CLI_LIBS)
 add_executable(oris
   cli/main.cpp
   cli/common.cpp
   cli/cmd_rig.cpp
   cli/cmd_pose.cpp
-  cli/cmd_demo.cpp)
-target_link_libraries(oris PRIVATE oris::rig oris::render CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
+  cli/cmd_demo.cpp
+  ${ORIS_CLI_MODULE_SOURCES})
+target_link_libraries(oris PRIVATE oris::rig oris::render ${ORIS_CLI_MODULE_LIBS}
+                      CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
 target_compile_options(oris PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 target_compile_definitions(oris PRIVATE ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

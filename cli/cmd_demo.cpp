@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli/common.h"
+#include "cli/registry.h"
 #include "rig/landmarks.h"
 #include "rig/measure.h"
 #include "rig/place.h"
@@ -92,5 +93,9 @@ void add_demo_command(CLI::App& app, Report& report) {
         report.lines.push_back("demo outputs are in " + fs::absolute(out).string());
     });
 }
+
+namespace {
+const CommandRegistrar kDemoRegistrar(0, add_demo_command);
+}  // namespace
 
 }  // namespace oris::cli

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/common.h"
+#include "cli/registry.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
 
@@ -87,5 +88,10 @@ void add_measure_command(CLI::App& app, Report& report) {
         report.lines.push_back(dims_text(lips));
     });
 }
+
+namespace {
+const CommandRegistrar kPoseRegistrar(20, add_pose_command);
+const CommandRegistrar kMeasureRegistrar(30, add_measure_command);
+}  // namespace
 
 }  // namespace oris::cli

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "cli/common.h"
+#include "cli/registry.h"
 #include "rig/landmarks.h"
 #include "rig/place.h"
 
@@ -52,5 +53,9 @@ void add_rig_command(CLI::App& app, Report& report) {
         for (const auto& n : placed.notes) report.lines.push_back("  " + n);
     });
 }
+
+namespace {
+const CommandRegistrar kRigRegistrar(10, add_rig_command);
+}  // namespace
 
 }  // namespace oris::cli

@@ -40,12 +40,6 @@ nlohmann::ordered_json lip_json(const rig::Rig& rig,
 //! Pastes images into a grid (all the same size), with a gap.
 render::Image contact_sheet(const std::vector<render::Image>& images, int columns);
 
-//! Adds the commands; each returns through the callback set on its subcommand.
-void add_rig_command(CLI::App& app, Report& report);
-void add_pose_command(CLI::App& app, Report& report);
-void add_measure_command(CLI::App& app, Report& report);
-void add_demo_command(CLI::App& app, Report& report);
-
 //! The folder with the bundled samples: $ORIS_SAMPLES, else the source tree's samples/.
 std::filesystem::path samples_dir();
 

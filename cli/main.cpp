@@ -4,7 +4,10 @@
 #include <exception>
 #include <iostream>
 
+#include <algorithm>
+
 #include "cli/common.h"
+#include "cli/registry.h"
 #include "rig/vocab/errors.h"
 
 namespace {
@@ -27,10 +30,9 @@ int main(int argc, char** argv) {
     bool json = false;
     app.add_flag("--json", json, "print a machine-readable summary on stdout");
     oris::cli::Report report;
-    oris::cli::add_rig_command(app, report);
-    oris::cli::add_pose_command(app, report);
-    oris::cli::add_measure_command(app, report);
-    oris::cli::add_demo_command(app, report);
+    auto commands = oris::cli::command_registry();
+    std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
+    for (const auto& c : commands) c.add(app, report);
     // --json works after any subcommand too.
     for (auto* sub : app.get_subcommands([](CLI::App*) { return true; })) {
         sub->add_flag("--json", json, "print a machine-readable summary on stdout");

@@ -9,14 +9,22 @@ add_executable(rig_test
   rig/rig_io_test.cpp
   rig/place_test.cpp
   rig/deform_test.cpp
-  rig/measure_test.cpp)
-target_link_libraries(rig_test PRIVATE oris::rig GTest::gtest_main oris_warnings)
+  rig/measure_test.cpp
+  rig/track_io_test.cpp)
+target_link_libraries(rig_test PRIVATE oris::rig oris::trackio GTest::gtest_main oris_warnings)
 target_compile_definitions(rig_test PRIVATE ${ORIS_TEST_DEFS})
 target_include_directories(rig_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(rig_test PRIVATE -Wno-maybe-uninitialized)
 gtest_discover_tests(rig_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rig)
 
 add_subdirectory(render)
+
+# Pipeline modules' test suites, one executable each (tests/<module>/CMakeLists.txt).
+foreach(module capture fit library)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
 
 # The command line, end to end: exit codes, --json, error messages, outputs.
 add_executable(cli_test cli/cli_test.cpp)

@@ -1,0 +1,80 @@
+#pragma once
+//! \file The viseme library: 56 visemes (DECtalk phoneme codes 0-55, MODEL.md 8.1, silence
+//! included) and six emotions, each an entry of named muscle contractions for one rig, optionally
+//! with its target lip dimensions and where it came from.
+//!
+//! File format (JSON, versioned): {"format": "oris-viseme-library", "version": 1,
+//!   "rig": {"id": ..., "face_scale_mm": ...},
+//!   "visemes": {"_": {...}, "iy": {...}, ... all 56 codes},
+//!   "emotions": {"sadness": {...}, "fear", "contempt", "surprise", "happiness", "anger"}}
+//! Entry: {"contractions": {"jaw": 0.3, "orbicularis_oris": 0.5, ...}   (absent = 0)
+//!         "targets": {"mm": {"width": ..., ...}, "normalised": {...}}   (optional; dims as in
+//!                    rig/vocab/lip_dimensions.h, null = not observed)
+//!         "provenance": {"source": "clip.mpg", "frames": [..], "samples": n,
+//!                        "spread_mm": {...}, "fit_residual_mm": x, "method": "..."}  (optional)}
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "rig/vocab/lip_dimensions.h"
+#include "rig/vocab/muscles.h"
+
+namespace oris::library {
+
+inline constexpr int kLibraryFormatVersion = 1;
+inline constexpr int kVisemeCount = 56;
+inline constexpr int kEmotionCount = 6;
+
+//! DECtalk US-English phoneme codes 0..55 (MODEL.md 8.1); code 0 "_" is silence / pause.
+inline constexpr std::array<std::string_view, kVisemeCount> kVisemeCodes = {
+    "_",  "iy", "ih", "ey", "eh", "ae", "aa", "ay", "aw", "ah", "ao", "ow", "oy", "uh",
+    "uw", "rr", "yu", "ax", "ix", "ir", "er", "ar", "or", "ur", "w",  "y",  "r",  "ll",
+    "hx", "rx", "lx", "m",  "n",  "nx", "el", "dz", "en", "f",  "v",  "th", "dh", "s",
+    "z",  "sh", "zh", "p",  "b",  "t",  "d",  "k",  "g",  "dx", "tx", "q",  "ch", "jh"};
+
+inline constexpr std::array<std::string_view, kEmotionCount> kEmotionNames = {
+    "sadness", "fear", "contempt", "surprise", "happiness", "anger"};
+
+struct Provenance {
+    std::string source;                //!< clip (or "hand-authored", "refit of X")
+    std::vector<int> frames;           //!< key frames the entry was measured on
+    int samples = 0;                   //!< how many segments were pooled
+    LipDimensions spread_mm;           //!< standard deviation per dimension over the samples
+    std::optional<double> fit_residual_mm;
+    std::string method;                //!< e.g. "fit", "refit", "recipe MODEL.md 8.3"
+};
+
+struct LibraryEntry {
+    Activations contractions;                 //!< all 26 actuators; visemes use ids 0-11
+    std::optional<LipDimensions> target_mm;   //!< lip dimensions this entry should produce
+    std::optional<LipDimensions> target_normalised;
+    std::optional<Provenance> provenance;
+};
+
+struct VisemeLibrary {
+    int version = kLibraryFormatVersion;
+    std::string rig_id;
+    double face_scale_mm = 0;
+    std::array<LibraryEntry, kVisemeCount> visemes{};
+    std::array<LibraryEntry, kEmotionCount> emotions{};
+};
+
+//! Index of a DECtalk code ("aa") or -1.
+int viseme_index(std::string_view code);
+//! Index of an emotion name or -1.
+int emotion_index(std::string_view name);
+
+//! Reads and checks a library: unknown muscles, missing visemes or emotions, bad values (NaN,
+//! negative, beyond 10) are reported with the entry name.
+//! \throw oris::IoError (unreadable, bad JSON) / oris::InvalidInput (`lib.json: visemes.aa.contractions.jaww: unknown muscle`)
+VisemeLibrary read_library(const std::filesystem::path& path);
+
+//! Writes atomically. \throw oris::InvalidInput for a non-finite value; oris::IoError.
+void write_library(const std::filesystem::path& path, const VisemeLibrary& lib);
+
+}  // namespace oris::library

@@ -1,0 +1,199 @@
+#include "rig/track_io.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+
+#include <nlohmann/json.hpp>
+
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/errors.h"
+
+namespace oris {
+namespace {
+
+using nlohmann::ordered_json;
+
+std::string lower_ext(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+    return e;
+}
+
+double finite(double v, const std::string& field) {
+    if (!std::isfinite(v)) throw InvalidInput("lip track: " + field + ": not a finite number");
+    return v;
+}
+
+ordered_json dims_json(const LipDimensions& d, const std::string& field) {
+    ordered_json j = ordered_json::object();
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const std::string name(kLipDimNames[static_cast<std::size_t>(i)]);
+        const auto& v = d.mm[static_cast<std::size_t>(i)];
+        j[name] = v ? ordered_json(finite(*v, field + "." + name)) : ordered_json(nullptr);
+    }
+    return j;
+}
+
+LipDimensions dims_from(const nlohmann::json& j, const std::string& where) {
+    if (!j.is_object()) throw InvalidInput(where + ": expected an object of lip dimensions");
+    LipDimensions d;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const auto dim = find_lip_dim(it.key());
+        if (!dim) throw InvalidInput(where + "." + it.key() + ": unknown lip dimension");
+        if (it.value().is_null()) continue;
+        if (!it.value().is_number()) throw InvalidInput(where + "." + it.key() + ": expected a number or null");
+        const double v = it.value().get<double>();
+        if (!std::isfinite(v)) throw InvalidInput(where + "." + it.key() + ": not finite");
+        d[*dim] = v;
+    }
+    return d;
+}
+
+template <class T>
+T get(const nlohmann::json& j, const char* key, const std::string& where) {
+    if (!j.contains(key)) throw InvalidInput(where + "." + key + ": missing");
+    try {
+        return j.at(key).get<T>();
+    } catch (const nlohmann::json::exception&) {
+        throw InvalidInput(where + "." + key + ": wrong type (" + j.at(key).dump() + ")");
+    }
+}
+
+}  // namespace
+
+void write_lip_track(const std::filesystem::path& path, const LipTrack& t) {
+    const std::string ext = lower_ext(path);
+    if (ext == ".tsv") {
+        write_file_atomically(path, [&](std::ostream& out) {
+            out << "time_s\tvalid\tconfidence";
+            for (auto n : kLipDimNames) out << '\t' << n << "_mm";
+            out << '\n' << std::setprecision(6) << std::fixed;
+            for (const auto& f : t.frames) {
+                out << finite(f.time_s, "time_s") << '\t' << (f.valid ? 1 : 0) << '\t' << f.confidence;
+                for (int i = 0; i < kLipDimCount; ++i) {
+                    const auto& v = f.mm.mm[static_cast<std::size_t>(i)];
+                    out << '\t';
+                    if (f.valid && v) out << finite(*v, "mm");  // empty cell: not observed / invalid
+                }
+                out << '\n';
+            }
+        });
+        return;
+    }
+    if (ext != ".json") throw InvalidInput(path.string() + ": a lip track is written as .json or .tsv");
+    ordered_json j;
+    j["format"] = "oris-lip-track";
+    j["version"] = t.version;
+    j["source"] = t.source;
+    j["profile"] = t.profile ? ordered_json(*t.profile) : ordered_json(nullptr);
+    j["fps"] = finite(t.fps, "fps");
+    j["width"] = t.width;
+    j["height"] = t.height;
+    j["mm_per_px"] = finite(t.mm_per_px, "mm_per_px");
+    j["scale_source"] = t.scale_source;
+    j["face_scale_px"] = finite(t.face_scale_px, "face_scale_px");
+    j["neutral_mm"] = dims_json(t.neutral_mm, "neutral_mm");
+    ordered_json frames = ordered_json::array();
+    for (const auto& f : t.frames) {
+        ordered_json fj;
+        fj["index"] = f.index;
+        fj["time_s"] = finite(f.time_s, "time_s");
+        fj["valid"] = f.valid;
+        fj["confidence"] = finite(f.confidence, "confidence");
+        if (f.valid) {
+            ordered_json pts = ordered_json::array();
+            for (const auto& p : f.mouth_px) pts.push_back({finite(p.x, "mouth_px"), finite(p.y, "mouth_px")});
+            fj["mouth_px"] = pts;
+        } else {
+            fj["mouth_px"] = nullptr;
+        }
+        if (f.head_pose) {
+            const auto& h = *f.head_pose;
+            fj["head_pose"] = {{"rotation", {h.rotation.x, h.rotation.y, h.rotation.z}},
+                               {"translation_mm", {h.translation_mm.x, h.translation_mm.y, h.translation_mm.z}},
+                               {"yaw_deg", h.yaw_deg},
+                               {"pitch_deg", h.pitch_deg},
+                               {"roll_deg", h.roll_deg}};
+        } else {
+            fj["head_pose"] = nullptr;
+        }
+        fj["px"] = dims_json(f.px, "px");
+        fj["mm"] = dims_json(f.mm, "mm");
+        fj["normalised"] = dims_json(f.normalised, "normalised");
+        frames.push_back(std::move(fj));
+    }
+    j["frames"] = std::move(frames);
+    write_file_atomically(path, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
+}
+
+LipTrack read_lip_track(const std::filesystem::path& path) {
+    const std::string where = path.string();
+    if (lower_ext(path) != ".json")
+        throw InvalidInput(where + ": read the JSON form of a lip track (TSV files are for spreadsheets)");
+    std::ifstream in(path);
+    if (!in) throw IoError(where + ": cannot open lip track");
+    nlohmann::json j;
+    try {
+        in >> j;
+    } catch (const nlohmann::json::exception& e) {
+        throw IoError(where + ": not valid JSON: " + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != "oris-lip-track")
+        throw InvalidInput(where + ": format: expected \"oris-lip-track\"");
+    LipTrack t;
+    t.version = get<int>(j, "version", where);
+    if (t.version != 1) throw InvalidInput(where + ": version " + std::to_string(t.version) + " is not supported");
+    t.source = get<std::string>(j, "source", where);
+    if (j.contains("profile") && !j["profile"].is_null()) t.profile = get<std::string>(j, "profile", where);
+    t.fps = get<double>(j, "fps", where);
+    t.width = get<int>(j, "width", where);
+    t.height = get<int>(j, "height", where);
+    t.mm_per_px = get<double>(j, "mm_per_px", where);
+    t.scale_source = get<std::string>(j, "scale_source", where);
+    t.face_scale_px = get<double>(j, "face_scale_px", where);
+    if (!(t.fps > 0) || t.width <= 0 || t.height <= 0 || !(t.mm_per_px > 0))
+        throw InvalidInput(where + ": fps, width, height and mm_per_px must be positive");
+    t.neutral_mm = dims_from(j.at("neutral_mm"), where + ": neutral_mm");
+    if (!j.contains("frames") || !j["frames"].is_array()) throw InvalidInput(where + ": frames: expected an array");
+    for (std::size_t i = 0; i < j["frames"].size(); ++i) {
+        const auto& fj = j["frames"][i];
+        const std::string fw = where + ": frames[" + std::to_string(i) + "]";
+        LipFrame f;
+        f.index = get<int>(fj, "index", fw);
+        f.time_s = get<double>(fj, "time_s", fw);
+        f.valid = get<bool>(fj, "valid", fw);
+        f.confidence = get<double>(fj, "confidence", fw);
+        if (fj.contains("mouth_px") && !fj["mouth_px"].is_null()) {
+            const auto& pts = fj["mouth_px"];
+            if (!pts.is_array() || pts.size() != kMouthPointCount)
+                throw InvalidInput(fw + ".mouth_px: expected 20 [x, y] points");
+            for (std::size_t k = 0; k < kMouthPointCount; ++k) {
+                if (!pts[k].is_array() || pts[k].size() != 2 || !pts[k][0].is_number() || !pts[k][1].is_number())
+                    throw InvalidInput(fw + ".mouth_px[" + std::to_string(k) + "]: expected [x, y]");
+                f.mouth_px[k] = {pts[k][0].get<double>(), pts[k][1].get<double>()};
+            }
+        }
+        if (fj.contains("head_pose") && !fj["head_pose"].is_null()) {
+            const auto& h = fj["head_pose"];
+            HeadPose hp;
+            const auto r = get<std::vector<double>>(h, "rotation", fw + ".head_pose");
+            const auto tr = get<std::vector<double>>(h, "translation_mm", fw + ".head_pose");
+            if (r.size() != 3 || tr.size() != 3) throw InvalidInput(fw + ".head_pose: expected 3-vectors");
+            hp.rotation = {r[0], r[1], r[2]};
+            hp.translation_mm = {tr[0], tr[1], tr[2]};
+            hp.yaw_deg = get<double>(h, "yaw_deg", fw + ".head_pose");
+            hp.pitch_deg = get<double>(h, "pitch_deg", fw + ".head_pose");
+            hp.roll_deg = get<double>(h, "roll_deg", fw + ".head_pose");
+            f.head_pose = hp;
+        }
+        f.px = dims_from(fj.at("px"), fw + ".px");
+        f.mm = dims_from(fj.at("mm"), fw + ".mm");
+        f.normalised = dims_from(fj.at("normalised"), fw + ".normalised");
+        t.frames.push_back(std::move(f));
+    }
+    return t;
+}
+
+}  // namespace oris

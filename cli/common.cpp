@@ -1,5 +1,6 @@
 #include "cli/common.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -65,6 +66,28 @@ render::Image render_face(render::Renderer& renderer,
     rm.triangles = rig::triangulate(face.mesh);
     rm.regions.reserve(positions.size());
     for (auto r : face.rig.labels.region) rm.regions.push_back(static_cast<render::Region>(r));
+    // A mesh whose mouth is an open hole (no interior geometry) gets a dark backdrop disc behind
+    // the lips, so the opening reads as a mouth cavity and not as a view through the head.
+    const bool has_interior = std::any_of(face.rig.labels.region.begin(), face.rig.labels.region.end(),
+                                          [](unsigned char r) { return r == 2; });
+    if (!has_interior) {
+        const auto& oo = face.rig.orbicularis;
+        const auto& fr = face.rig.frame;
+        const double s = face.rig.face_scale_mm;
+        const glm::dvec3 c = oo.centre - 0.12 * s * fr.z;
+        const int first = static_cast<int>(rm.positions.size());
+        constexpr int kSegments = 32;
+        rm.positions.push_back(c);
+        rm.regions.push_back(render::Region::Interior);
+        for (int i = 0; i < kSegments; ++i) {
+            const double t = 2 * std::numbers::pi * i / kSegments;
+            rm.positions.push_back(c + 0.55 * oo.semi_axes.x * std::cos(t) * fr.x +
+                                   0.9 * oo.semi_axes.y * std::sin(t) * fr.y);
+            rm.regions.push_back(render::Region::Interior);
+        }
+        for (int i = 0; i < kSegments; ++i)
+            rm.triangles.push_back({first, first + 1 + i, first + 1 + (i + 1) % kSegments});
+    }
     render::RenderOptions opt;
     opt.view = view;
     const auto& lm = face.rig.landmarks;

@@ -289,24 +289,29 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     Mesh mesh = input;
     auto P = [&](int point) { return mesh.positions[static_cast<std::size_t>(lm[point])]; };
 
-    // 1. Head frame from the landmarks: x along the eye corners (toward the subject's left),
-    //    y up from the mouth to the eyes, z = x cross y out of the face.
+    // 1. Head frame: x along the eye corners (toward the subject's left), y the mesh's up made
+    //    orthogonal to x, z = x cross y out of the face (MODEL.md 0.1: meshes are +y up, +z
+    //    forward; the eye line only takes out roll and yaw).
     Frame fr;
     const dvec3 eyes = 0.5 * (P(36) + P(45));
     const dvec3 mouth = 0.5 * (P(48) + P(54));
     const double s = glm::length(P(45) - P(36));
     if (!(s > 0)) throw InvalidInput("landmarks: eye corners 36 and 45 coincide");
     fr.x = glm::normalize(P(45) - P(36));
-    dvec3 up = eyes - mouth;
+    dvec3 up(0.0, 1.0, 0.0);
     up -= glm::dot(up, fr.x) * fr.x;
-    if (glm::length(up) < 0.1 * s)
-        throw InvalidInput("landmarks: the mouth (48, 54) is level with the eyes (36, 45); not a face");
+    if (glm::length(up) < 0.5)
+        throw InvalidInput("landmarks: the eye corners 36 -> 45 run along the mesh's y axis; the mesh must be "
+                           "+y up with the face toward +z");
     fr.y = glm::normalize(up);
     fr.z = glm::cross(fr.x, fr.y);
     fr.origin = mouth;
+    if (glm::dot(eyes - mouth, fr.y) < 0.2 * s)
+        throw InvalidInput("landmarks: the eyes (36, 45) are not above the mouth (48, 54) along +y; the mesh "
+                           "must be +y up with the face toward +z");
     if (glm::dot(P(30) - eyes, fr.z) <= 0)
-        throw InvalidInput("landmarks: the nose tip (30) is behind the eyes in the frame the eye and "
-                           "mouth corners define; are left and right swapped (36/45, 48/54)?");
+        throw InvalidInput("landmarks: the nose tip (30) is not in front of the eyes along +z; is the mesh "
+                           "facing -z, or are left and right swapped (36/45, 48/54)?");
     rig.frame = fr;
     rig.face_scale_mm = s;
 

@@ -1,5 +1,6 @@
 #include "rig/rig_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -12,7 +13,7 @@
 namespace oris::rig {
 namespace {
 
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 // A cursor into the JSON document that knows its own path, for error messages.
 struct Field {
@@ -86,6 +87,57 @@ struct Field {
         return v;
     }
 };
+
+// Pretty printing for hand editing: objects one key a line, arrays of numbers on one line
+// (wrapped at about 100 columns), so a muscle reads as a few lines, not dozens.
+void pretty(std::ostream& out, const json& j, int indent) {
+    const std::string pad(static_cast<std::size_t>(indent), ' ');
+    if (j.is_object()) {
+        if (j.empty()) {
+            out << "{}";
+            return;
+        }
+        out << "{\n";
+        std::size_t k = 0;
+        for (auto it = j.begin(); it != j.end(); ++it, ++k) {
+            out << pad << "  " << json(it.key()).dump() << ": ";
+            pretty(out, it.value(), indent + 2);
+            out << (k + 1 < j.size() ? ",\n" : "\n");
+        }
+        out << pad << "}";
+    } else if (j.is_array()) {
+        const bool scalars = std::all_of(j.begin(), j.end(), [](const json& e) { return e.is_primitive(); });
+        if (!scalars) {
+            out << "[\n";
+            for (std::size_t k = 0; k < j.size(); ++k) {
+                out << pad << "  ";
+                pretty(out, j[k], indent + 2);
+                out << (k + 1 < j.size() ? ",\n" : "\n");
+            }
+            out << pad << "]";
+            return;
+        }
+        out << "[";
+        std::size_t col = static_cast<std::size_t>(indent) + 1;
+        for (std::size_t k = 0; k < j.size(); ++k) {
+            const std::string e = j[k].dump();
+            if (k > 0) {
+                if (col + e.size() + 2 > 100) {
+                    out << ",\n" << pad << " ";
+                    col = static_cast<std::size_t>(indent) + 1;
+                } else {
+                    out << ", ";
+                    col += 2;
+                }
+            }
+            out << e;
+            col += e.size();
+        }
+        out << "]";
+    } else {
+        out << j.dump();
+    }
+}
 
 json to_json(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
 json to_json(const std::array<double, 2>& r) { return json::array({r[0], r[1]}); }
@@ -365,7 +417,10 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
                             {"lip", lip},
                             {"interior", interior},
                             {"eye", eye}};
-    write_file_atomically(path, [&](std::ostream& out) { out << doc.dump(1) << '\n'; });
+    write_file_atomically(path, [&](std::ostream& out) {
+        pretty(out, doc, 0);
+        out << '\n';
+    });
 }
 
 Mesh apply_lip_cut(const Mesh& original, const Rig& rig) {

@@ -100,3 +100,26 @@ TEST(RigIoErrors, AFailedWriteKeepsTheOldFile) {
 
 }  // namespace
 }  // namespace oris::rig
+
+namespace oris::rig {
+namespace {
+
+// samples/<face>/rig.json is what `oris rig place` makes from the bundled mesh and landmarks;
+// regenerate with the commands in samples/README.md when placement changes.
+TEST_P(RigIoTest, BundledRigFilesAreCurrent) {
+    const auto& f = test::face(GetParam());
+    const auto bundled = load_rigged_face(test::samples() / GetParam() / "rig.json");
+    ASSERT_EQ(bundled.rig.linear.size(), f.rig().linear.size());
+    for (std::size_t i = 0; i < bundled.rig.linear.size(); ++i) {
+        SCOPED_TRACE(bundled.rig.linear[i].name);
+        EXPECT_NEAR(glm::length(bundled.rig.linear[i].insertion - f.rig().linear[i].insertion), 0.0, 1e-9);
+        EXPECT_NEAR(glm::length(bundled.rig.linear[i].attachment - f.rig().linear[i].attachment), 0.0, 1e-9);
+        EXPECT_NEAR(bundled.rig.linear[i].gain_mm, f.rig().linear[i].gain_mm, 1e-9);
+    }
+    EXPECT_EQ(bundled.rig.labels.lower, f.rig().labels.lower);
+    EXPECT_EQ(bundled.rig.jaw.weight_vertices, f.rig().jaw.weight_vertices);
+    EXPECT_EQ(bundled.mesh.faces, f.mesh().faces);
+}
+
+}  // namespace
+}  // namespace oris::rig

@@ -4,6 +4,7 @@
 #include "render/render.h"
 
 #include <png.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -99,7 +100,8 @@ RenderMesh merge(const RenderMesh& a, const RenderMesh& b) {
     RenderMesh out = a;
     const int offset = static_cast<int>(a.positions.size());
     out.positions.insert(out.positions.end(), b.positions.begin(), b.positions.end());
-    for (auto t : b.triangles) out.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+    for (auto t : b.triangles)
+        out.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
     if (out.regions.empty()) out.regions.assign(a.positions.size(), Region::Skin);
     if (b.regions.empty())
         out.regions.insert(out.regions.end(), b.positions.size(), Region::Skin);
@@ -339,8 +341,11 @@ TEST(Render, DepthTestHidesTheFartherSurfaceWhateverTheOrder) {
     const RenderMesh far_eye = make_square(8.0, -2.0, Region::Eye);
     RenderOptions options;
     options.radius = 10.0;
-    const Rgb a = pixel(renderer().render(merge(near_skin, far_eye), options), kWidth / 2, kHeight / 2);
-    const Rgb b = pixel(renderer().render(merge(far_eye, near_skin), options), kWidth / 2, kHeight / 2);
+    const auto centre = [&](const RenderMesh& mesh) {
+        return pixel(renderer().render(mesh, options), kWidth / 2, kHeight / 2);
+    };
+    const Rgb a = centre(merge(near_skin, far_eye));
+    const Rgb b = centre(merge(far_eye, near_skin));
     EXPECT_EQ(a.r, b.r);
     EXPECT_EQ(a.g, b.g);
     EXPECT_EQ(a.b, b.b);
@@ -438,11 +443,12 @@ TEST(Render, ProfileDiffersFromFront) {
 
 TEST(Render, ProfileShowsTheSubjectsRightWithTheFaceToTheImageRight) {
     const RenderMesh mesh = make_head_with_nose();
-    const double front_x = mean_x_where(renderer().render(mesh, view_options(View::Front)), is_reddish);
-    const double profile_x =
-        mean_x_where(renderer().render(mesh, view_options(View::Profile)), is_reddish);
-    const double three_x =
-        mean_x_where(renderer().render(mesh, view_options(View::ThreeQuarter)), is_reddish);
+    const auto red_x = [&](View view) {
+        return mean_x_where(renderer().render(mesh, view_options(view)), is_reddish);
+    };
+    const double front_x = red_x(View::Front);
+    const double profile_x = red_x(View::Profile);
+    const double three_x = red_x(View::ThreeQuarter);
     ASSERT_GE(front_x, 0.0);
     ASSERT_GE(profile_x, 0.0);
     ASSERT_GE(three_x, 0.0);
@@ -522,6 +528,14 @@ TEST(Render, SegmentEndsHaveDotsAndTheInsertionDotIsLarger) {
     EXPECT_GT(insertion, attachment);
 }
 
+TEST(Render, SegmentBetweenTheCameraAndTheMeshIsStillDrawn) {
+    // Closer to the eye than any mesh point, so in front of the mesh's depth range.
+    RenderOptions options;
+    options.segments.push_back({{-0.3, 0.0, 2.5}, {0.3, 0.0, 2.5}, {0.0f, 1.0f, 0.0f}});
+    const Image image = renderer().render(make_sphere(1.0), options);
+    EXPECT_TRUE(is_green(pixel(image, kWidth / 2, kHeight / 2)));
+}
+
 TEST(Render, SegmentReachingBehindTheCameraIsClipped) {
     // One end far behind the camera: the visible part still draws, ending in a dot at the origin.
     RenderOptions options;
@@ -573,7 +587,8 @@ TEST(Render, StillWorksAfterRejectedInput) {
     RenderMesh bad = make_sphere(1.0, 4, 4);
     bad.triangles[0][0] = 1000;
     EXPECT_THROW(renderer().render(bad, {}), InvalidInput);
-    EXPECT_FALSE(is_background(pixel(renderer().render(make_sphere(1.0), {}), kWidth / 2, kHeight / 2)));
+    const Image image = renderer().render(make_sphere(1.0), {});
+    EXPECT_FALSE(is_background(pixel(image, kWidth / 2, kHeight / 2)));
 }
 
 TEST(Renderer, RejectsNonPositiveSize) {
@@ -586,9 +601,10 @@ TEST(Renderer, RejectsNonPositiveSize) {
 class PngTest : public ::testing::Test {
 protected:
     void SetUp() override {
+        // Per process and per test, so parallel ctest runs do not share a directory.
         dir_ = std::filesystem::temp_directory_path() /
-               ("oris_render_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+               ("oris_render_test_" + std::to_string(::getpid()) + "_" +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
         std::filesystem::remove_all(dir_);
         std::filesystem::create_directories(dir_);
     }

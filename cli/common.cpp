@@ -74,7 +74,7 @@ render::Image render_face(render::Renderer& renderer,
         const auto& oo = face.rig.orbicularis;
         const auto& fr = face.rig.frame;
         const double s = face.rig.face_scale_mm;
-        const glm::dvec3 c = oo.centre - 0.12 * s * fr.z;
+        const glm::dvec3 c = oo.centre - 0.14 * s * fr.z - 0.3 * oo.semi_axes.y * fr.y;
         const int first = static_cast<int>(rm.positions.size());
         constexpr int kSegments = 32;
         rm.positions.push_back(c);
@@ -82,7 +82,7 @@ render::Image render_face(render::Renderer& renderer,
         for (int i = 0; i < kSegments; ++i) {
             const double t = 2 * std::numbers::pi * i / kSegments;
             rm.positions.push_back(c + 0.55 * oo.semi_axes.x * std::cos(t) * fr.x +
-                                   0.9 * oo.semi_axes.y * std::sin(t) * fr.y);
+                                   1.5 * oo.semi_axes.y * std::sin(t) * fr.y);
             rm.regions.push_back(render::Region::Interior);
         }
         for (int i = 0; i < kSegments; ++i)

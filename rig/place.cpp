@@ -435,6 +435,39 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
             jaw.weight_values.push_back(std::min(1.0, w));
         }
     }
+    // Closing range: a face modelled with its lips apart gets a jaw minimum below rest at which
+    // the inner midline gap (openness, P62 - P66) just closes, so bilabials can close on it.
+    {
+        const dvec3 k = glm::normalize(jaw.axis);
+        auto weight_of = [&](int v) {
+            for (std::size_t i = 0; i < jaw.weight_vertices.size(); ++i)
+                if (jaw.weight_vertices[i] == v) return jaw.weight_values[i];
+            return 0.0;
+        };
+        auto rotated = [&](int v, double c) {
+            const dvec3 p0 = mesh.positions[static_cast<std::size_t>(v)];
+            const double phi = c * jaw.max_angle_deg * std::numbers::pi / 180 * weight_of(v);
+            const dvec3 r = p0 - jaw.pivot;
+            return jaw.pivot + r * std::cos(phi) + glm::cross(k, r) * std::sin(phi) +
+                   k * (glm::dot(k, r) * (1 - std::cos(phi)));
+        };
+        auto openness = [&](double c) {
+            return glm::dot(rotated(lm[lm68::kInnerTop], c) - rotated(lm[lm68::kInnerBottom], c), fr.y);
+        };
+        constexpr double kMostClosing = -0.5;  // 10 degrees at the default range
+        if (openness(0.0) > 0 && openness(kMostClosing) < 0) {
+            double lo = kMostClosing, hi = 0.0;  // openness(lo) < 0 < openness(hi)
+            for (int it = 0; it < 60; ++it) {
+                const double mid = 0.5 * (lo + hi);
+                (openness(mid) < 0 ? lo : hi) = mid;
+            }
+            jaw.clamp[0] = hi;  // the least closing value with the gap shut (to 1e-15)
+        } else if (openness(0.0) > 0) {
+            jaw.clamp[0] = kMostClosing;
+        }
+        out.notes.push_back("jaw: closes the rest gap of " + fmt(openness(0.0)) + " mm at c = " +
+                            fmt(jaw.clamp[0]));
+    }
     out.notes.push_back("jaw: pivot " + fmt(glm::dot(jaw.pivot - oo.centre, fr.y)) + " mm above and " +
                         fmt(-glm::dot(jaw.pivot - oo.centre, fr.z)) + " mm behind the lip centre; " +
                         std::to_string(jaw.weight_vertices.size()) + " weighted vertices");

@@ -54,6 +54,9 @@ struct Jaw {
     glm::dvec3 pivot{0.0};
     glm::dvec3 axis{1.0, 0.0, 0.0};  //!< positive rotation opens the mouth
     double max_angle_deg = 20.0;
+    //! [min, max] in units of max_angle_deg. max 1 opens fully; min <= 0 closes: a mesh modelled
+    //! with the mouth a little open can still press its lips together (placement sets min to the
+    //! value where the inner midline gap closes, so p/b/m can close on any face).
     std::array<double, 2> clamp{0.0, 1.0};
     std::vector<int> weight_vertices;  //!< sparse weight field w_j
     std::vector<double> weight_values;

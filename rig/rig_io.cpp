@@ -68,10 +68,11 @@ struct Field {
         array(3);
         return {(*this)[0].number(), (*this)[1].number(), (*this)[2].number()};
     }
-    std::array<double, 2> range() const {
+    std::array<double, 2> range(double lowest = 0.0) const {
         if (!j.is_array() || j.size() != 2) fail("expected [min, max]");
         std::array<double, 2> r{(*this)[0].number(), (*this)[1].number()};
-        if (!(r[0] >= 0 && r[0] <= r[1])) fail("expected [min, max] with 0 <= min <= max");
+        if (!(r[0] >= lowest && r[0] <= r[1]))
+            fail("expected [min, max] with " + std::to_string(lowest) + " <= min <= max");
         return r;
     }
     std::vector<int> indices() const {
@@ -201,6 +202,9 @@ void validate_rig(const Rig& rig, const std::string& where) {
     if (!(oo.draw_gain >= 0) || oo.draw_gain * oo.clamp[1] > 1.0)
         throw InvalidInput(where + ": orbicularis_oris.draw_gain: draw_gain * clamp max must be in "
                                    "[0, 1] so no vertex crosses the centre");
+    if (!(rig.jaw.clamp[0] >= -1.0 && rig.jaw.clamp[0] <= 0 && rig.jaw.clamp[1] > 0 &&
+          rig.jaw.clamp[1] * rig.jaw.max_angle_deg <= 45))
+        throw InvalidInput(where + ": jaw.clamp: expected [min, max] with -1 <= min <= 0 < max");
     if (!(rig.jaw.max_angle_deg > 0 && rig.jaw.max_angle_deg <= 45))
         throw InvalidInput(where + ": jaw.max_angle_deg: expected 0 < angle <= 45");
     if (!(glm::length(rig.jaw.axis) > 0.5))
@@ -316,7 +320,9 @@ Rig read_rig(const std::filesystem::path& path) {
     rig.jaw.pivot = jaw["pivot"].vec3();
     rig.jaw.axis = jaw["axis"].vec3();
     rig.jaw.max_angle_deg = jaw["max_angle_deg"].number();
-    rig.jaw.clamp = jaw["clamp"].range();
+    rig.jaw.clamp = jaw["clamp"].range(-1.0);  // the jaw may close past rest (rig.h)
+    if (rig.jaw.clamp[0] > 0 || rig.jaw.clamp[1] <= 0)
+        jaw["clamp"].fail("expected [min <= 0, max > 0] (0 is the rest pose)");
     rig.jaw.weight_vertices = jaw["weights"]["vertices"].indices();
     rig.jaw.weight_values = jaw["weights"]["values"].numbers();
     if (rig.jaw.weight_vertices.size() != rig.jaw.weight_values.size())

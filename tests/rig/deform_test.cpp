@@ -184,6 +184,22 @@ TEST_P(DeformTest, JawOpensMonotonicallyAndDropsTheLowerLipCentreMost) {
         EXPECT_EQ(posed[static_cast<std::size_t>(r.landmarks[p])], rest[static_cast<std::size_t>(r.landmarks[p])]) << p;
 }
 
+TEST_P(DeformTest, JawAtItsClosingLimitJustClosesTheLips) {
+    // Placement gives the jaw a minimum below rest where the inner midline gap closes, so a
+    // face modelled with its lips apart can still make /p b m/.
+    const double lo = f().rig().jaw.clamp[0];
+    EXPECT_LE(lo, 0.0);
+    const double rest = dim(Activations{}, LipDim::Openness);
+    const double closed = dim(single(kJawId, lo), LipDim::Openness);
+    if (rest > 0) {
+        EXPECT_LT(lo, 0.0);
+        EXPECT_NEAR(closed, 0.0, 1e-6);
+    }
+    // Between the limit and rest the gap grows monotonically.
+    EXPECT_LT(dim(single(kJawId, 0.5 * lo), LipDim::Openness), rest + 1e-12);
+    EXPECT_GT(dim(single(kJawId, 0.5 * lo), LipDim::Openness), closed - 1e-12);
+}
+
 TEST_P(DeformTest, SummedPoseEqualsSumOfSingleMuscleDisplacements) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(0.0, 1.0);

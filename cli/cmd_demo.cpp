@@ -5,6 +5,7 @@
 
 #include "cli/common.h"
 #include "cli/registry.h"
+#include "library/starter.h"
 #include "rig/landmarks.h"
 #include "rig/measure.h"
 #include "rig/place.h"
@@ -83,6 +84,16 @@ void add_demo_command(CLI::App& app, Report& report) {
             const fs::path sheet = fout / "muscles_contact_sheet.png";
             render::write_png(sheet, contact_sheet(tiles, 7));
             written.push_back(sheet.string());
+            // 4. The six emotions of the face's hand-authored starter library (issue 4).
+            std::vector<render::Image> emotion_tiles;
+            const auto starter = library::starter_library(deformer);
+            for (const auto& e : starter.emotions)
+                emotion_tiles.push_back(
+                    render_face(renderer, face, deformer.pose(e.contractions), render::View::Front, false));
+            // rows: sadness fear contempt / surprise happiness anger
+            const fs::path emotions = fout / "emotions_contact_sheet.png";
+            render::write_png(emotions, contact_sheet(emotion_tiles, 3));
+            written.push_back(emotions.string());
             faces.push_back({{"face", f.name}, {"rig", rig_path.string()}, {"sheet", sheet.string()},
                              {"outputs", written.size() + tiles.size()}, {"lips_at_full_contraction", poses}});
             report.lines.push_back(std::string(f.name) + ": rig " + rig_path.string() + ", " +

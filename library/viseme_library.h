@@ -70,11 +70,19 @@ int viseme_index(std::string_view code);
 int emotion_index(std::string_view name);
 
 //! Reads and checks a library: unknown muscles, missing visemes or emotions, bad values (NaN,
-//! negative, beyond 10) are reported with the entry name.
+//! negative (the jaw: below -1, its closing range), beyond 10) are reported with the entry name.
 //! \throw oris::IoError (unreadable, bad JSON) / oris::InvalidInput (`lib.json: visemes.aa.contractions.jaww: unknown muscle`)
 VisemeLibrary read_library(const std::filesystem::path& path);
 
 //! Writes atomically. \throw oris::InvalidInput for a non-finite value; oris::IoError.
 void write_library(const std::filesystem::path& path, const VisemeLibrary& lib);
+
+//! Parses library JSON text; `name` (a file name) prefixes every error message.
+//! \throw oris::IoError (bad JSON) / oris::InvalidInput, as read_library.
+VisemeLibrary parse_library(std::string_view text, const std::string& name);
+
+//! The library as JSON text, exactly what write_library writes.
+//! \throw oris::InvalidInput for a non-finite or out-of-range value, naming the entry.
+std::string library_to_json(const VisemeLibrary& lib);
 
 }  // namespace oris::library

@@ -1,0 +1,280 @@
+// oris library starter / check: the hand-authored starter library of a rig, and the check that
+// every viseme's lips move the way its phoneme needs.
+
+#include <cstdio>
+
+#include "cli/common.h"
+#include "cli/plot.h"
+#include "cli/registry.h"
+#include "library/animate.h"
+#include "library/lip_checks.h"
+#include "library/starter.h"
+#include "library/viseme_library.h"
+#include "rig/measure.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::cli {
+namespace {
+
+constexpr const char* kRequirementNames[] = {
+    "none", "closed", "teeth tuck", "rounded", "rounded and protruded", "open"};
+
+//! Poses every viseme of `lib` on the face and checks its lips; adds a JSON row per viseme.
+int check_library(const library::VisemeLibrary& lib,
+                  const rig::RiggedFace& face,
+                  nlohmann::ordered_json& rows,
+                  std::vector<std::string>& lines) {
+    const rig::Deformer deformer(face.rig, face.mesh);
+    const auto rest = rig::measure_lips(face.rig, face.mesh.positions, face.mesh.positions);
+    std::vector<glm::dvec3> posed;
+    int failures = 0;
+    for (int v = 0; v < library::kVisemeCount; ++v) {
+        deformer.pose(lib.visemes[static_cast<std::size_t>(v)].contractions, posed);
+        const auto mm = rig::measure_lips(face.rig, posed, face.mesh.positions);
+        const auto req = library::lip_requirement(v);
+        const auto c = library::check_lips(req, mm, rest, face.rig.face_scale_mm);
+        const std::string code(library::kVisemeCodes[static_cast<std::size_t>(v)]);
+        nlohmann::ordered_json dims = nlohmann::ordered_json::object();
+        for (int i = 0; i < kLipDimCount; ++i)
+            dims[std::string(kLipDimNames[static_cast<std::size_t>(i)]) + "_mm"] =
+                *mm.mm[static_cast<std::size_t>(i)];
+        rows[code] = {{"requirement", kRequirementNames[static_cast<int>(req)]},
+                      {"pass", c.pass},
+                      {"check", c.what},
+                      {"lips", dims}};
+        if (req != library::LipRequirement::None) {
+            char b[160];
+            std::snprintf(b,
+                          sizeof b,
+                          "  %-3s %-22s %-4s %s",
+                          code.c_str(),
+                          kRequirementNames[static_cast<int>(req)],
+                          c.pass ? "ok" : "FAIL",
+                          c.what.c_str());
+            lines.push_back(b);
+        }
+        failures += c.pass ? 0 : 1;
+    }
+    return failures;
+}
+
+//! A static posture (the paper's Figure 6): viseme `code` (or rest) blended with `mood` at one
+//! instant, with the animator's closure protection and clamps.
+Activations posture(const library::VisemeLibrary& lib,
+                    const rig::Rig& rig,
+                    int code,
+                    const library::EmotionTrack& mood,
+                    double speech_weight) {
+    library::Key k;
+    k.code = code;
+    k.target = lib.visemes[static_cast<std::size_t>(code)].contractions;
+    library::AnimateOptions o;
+    o.speech_weight = speech_weight;
+    o.limits = library::rig_limits(rig);
+    o.validate();
+    const std::vector<library::Key> keys{k};
+    const std::vector<double> times{0.0};
+    return library::blend_emotion({k.target}, keys, times, mood, lib, o)[0];
+}
+
+int parse_viseme(const std::string& code) {
+    if (code.empty()) return 0;
+    const int v = library::viseme_index(code);
+    if (v < 0)
+        throw InvalidInput("--viseme: '" + code + "' is not a DECtalk code (e.g. aa, m, uw, _)");
+    return v;
+}
+
+void label_tile(render::Image& img, const std::string& text) {
+    const unsigned char white[3] = {250, 250, 250};
+    draw_text(img, 8, 8, text, white, 3);
+}
+
+}  // namespace
+
+void add_library_command(CLI::App& app, Report& report) {
+    auto* lib_cmd = app.add_subcommand(
+        "library", "viseme libraries: make the starter library, check a library");
+    lib_cmd->require_subcommand(1);
+
+    auto* starter = lib_cmd->add_subcommand(
+        "starter", "write the hand-authored starter library of a rig (MODEL.md 7.3, 8.3 recipes)");
+    struct StarterOpts {
+        std::string rig, out;
+    };
+    auto so = std::make_shared<StarterOpts>();
+    starter->add_option("--rig", so->rig, "rig file")->required()->check(CLI::ExistingFile);
+    starter->add_option("-o,--output", so->out, "library file to write (JSON)")->required();
+    starter->callback([so, &report] {
+        const auto face = rig::load_rigged_face(so->rig);
+        const rig::Deformer deformer(face.rig, face.mesh);
+        const auto lib = library::starter_library(deformer);
+        library::write_library(so->out, lib);
+        nlohmann::ordered_json rows = nlohmann::ordered_json::object();
+        std::vector<std::string> lines;
+        const int failures = check_library(lib, face, rows, lines);
+        report.summary = {{"command", "library starter"},
+                          {"output", so->out},
+                          {"rig", face.rig.id},
+                          {"visemes", library::kVisemeCount},
+                          {"emotions", library::kEmotionCount},
+                          {"failed_checks", failures}};
+        report.lines.push_back("wrote " + so->out + " (56 visemes, 6 emotions for rig " +
+                               face.rig.id + ")");
+        report.lines.push_back(std::to_string(failures) +
+                               " viseme lip checks failed (oris library check for details)");
+    });
+
+    auto* check = lib_cmd->add_subcommand(
+        "check", "pose every viseme on a rig and check its lips (closed, tucked, rounded, open)");
+    struct CheckOpts {
+        std::string library, rig;
+        bool strict = false;
+    };
+    auto co = std::make_shared<CheckOpts>();
+    check->add_option("--library", co->library, "library file")
+        ->required()
+        ->check(CLI::ExistingFile);
+    check->add_option("--rig", co->rig, "rig file")->required()->check(CLI::ExistingFile);
+    check->add_flag("--strict", co->strict, "exit 1 when any check fails");
+    check->callback([co, &report] {
+        const auto lib = library::read_library(co->library);
+        const auto face = rig::load_rigged_face(co->rig);
+        nlohmann::ordered_json rows = nlohmann::ordered_json::object();
+        std::vector<std::string> lines;
+        const int failures = check_library(lib, face, rows, lines);
+        report.summary = {{"command", "library check"},
+                          {"library", co->library},
+                          {"rig", face.rig.id},
+                          {"failed_checks", failures},
+                          {"visemes", rows}};
+        report.lines.push_back("lip checks of " + co->library + " on " + face.rig.id + ":");
+        for (auto& l : lines) report.lines.push_back(l);
+        report.lines.push_back(std::to_string(failures) + " failed");
+        if (co->strict && failures > 0)
+            throw InvalidInput(co->library + ": " + std::to_string(failures) +
+                               " viseme lip checks failed");
+    });
+
+    auto* pose = lib_cmd->add_subcommand(
+        "pose",
+        "a static posture from a library: a viseme, an emotion, or both blended (png or mesh)");
+    struct PoseOpts {
+        std::string library, rig, viseme, emotion, out, view = "front";
+        double speech_weight = 1.0;
+        int width = 640, height = 480;
+    };
+    auto po = std::make_shared<PoseOpts>();
+    pose->add_option("--library", po->library, "library file")
+        ->required()
+        ->check(CLI::ExistingFile);
+    pose->add_option("--rig", po->rig, "rig file")->required()->check(CLI::ExistingFile);
+    pose->add_option("--viseme", po->viseme, "DECtalk code, e.g. ah (default: rest)");
+    pose->add_option("--emotion", po->emotion, "emotion and weight, e.g. happiness:0.7");
+    pose->add_option("--speech-weight", po->speech_weight, "viseme weight w_V")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    pose->add_option("-o,--output", po->out, "output .png, .obj, .ply, .off or .stl")->required();
+    pose->add_option("--view", po->view, "front, profile or three-quarter")->capture_default_str();
+    pose->add_option("--width", po->width, "image width")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 8192));
+    pose->add_option("--height", po->height, "image height")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 8192));
+    pose->callback([po, &report] {
+        const int code = parse_viseme(po->viseme);
+        const auto mood =
+            po->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(po->emotion);
+        const auto view = render::parse_view(po->view);
+        std::string ext = std::filesystem::path(po->out).extension().string();
+        for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        if (ext != ".png" && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".stl")
+            throw InvalidInput("-o: '" + po->out +
+                               "': expected a .png, .obj, .ply, .off or .stl file");
+        const auto lib = library::read_library(po->library);
+        const auto face = rig::load_rigged_face(po->rig);
+        const Activations a = posture(lib, face.rig, code, mood, po->speech_weight);
+        const rig::Deformer deformer(face.rig, face.mesh);
+        const auto posed = deformer.pose(a);
+        if (ext == ".png") {
+            render::Renderer renderer(po->width, po->height);
+            render::write_png(po->out, render_face(renderer, face, posed, view, false));
+        } else {
+            rig::write_mesh(po->out, face.mesh, posed);
+        }
+        nlohmann::ordered_json set = nlohmann::ordered_json::object();
+        for (int i = 0; i < kActuatorCount; ++i)
+            if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
+        report.summary = {
+            {"command", "library pose"},
+            {"output", po->out},
+            {"viseme", std::string(library::kVisemeCodes[static_cast<std::size_t>(code)])},
+            {"contractions", set},
+            {"lips", lip_json(face.rig, posed, face.mesh.positions)}};
+        report.lines.push_back("wrote " + po->out);
+    });
+
+    auto* sheet = lib_cmd->add_subcommand(
+        "sheet", "a contact sheet of all 56 visemes or all six emotions of a library");
+    struct SheetOpts {
+        std::string library, rig, what = "visemes", emotion, out;
+        int size = 240, columns = 8;
+    };
+    auto so2 = std::make_shared<SheetOpts>();
+    sheet->add_option("--library", so2->library, "library file")
+        ->required()
+        ->check(CLI::ExistingFile);
+    sheet->add_option("--rig", so2->rig, "rig file")->required()->check(CLI::ExistingFile);
+    sheet->add_option("--what", so2->what, "visemes or emotions")->capture_default_str();
+    sheet->add_option(
+        "--emotion", so2->emotion, "blend every viseme with this emotion, e.g. happiness:0.5");
+    sheet->add_option("-o,--output", so2->out, "PNG to write")->required();
+    sheet->add_option("--size", so2->size, "tile size in pixels")
+        ->capture_default_str()
+        ->check(CLI::Range(64, 1024));
+    sheet->add_option("--columns", so2->columns, "tiles per row")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 64));
+    sheet->callback([so2, &report] {
+        if (so2->what != "visemes" && so2->what != "emotions")
+            throw InvalidInput("--what: '" + so2->what + "': expected visemes or emotions");
+        const auto mood =
+            so2->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(so2->emotion);
+        const auto lib = library::read_library(so2->library);
+        const auto face = rig::load_rigged_face(so2->rig);
+        const rig::Deformer deformer(face.rig, face.mesh);
+        render::Renderer renderer(so2->size, so2->size);
+        std::vector<render::Image> tiles;
+        std::vector<glm::dvec3> posed;
+        if (so2->what == "visemes") {
+            for (int v = 0; v < library::kVisemeCount; ++v) {
+                deformer.pose(posture(lib, face.rig, v, mood, 1.0), posed);
+                tiles.push_back(render_face(renderer, face, posed, render::View::Front, false));
+                label_tile(tiles.back(),
+                           std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]));
+            }
+        } else {
+            for (int e = 0; e < library::kEmotionCount; ++e) {
+                deformer.pose(lib.emotions[static_cast<std::size_t>(e)].contractions, posed);
+                tiles.push_back(render_face(renderer, face, posed, render::View::Front, false));
+                label_tile(tiles.back(),
+                           std::string(library::kEmotionNames[static_cast<std::size_t>(e)]));
+            }
+        }
+        const int columns = so2->what == "emotions" ? std::min(so2->columns, 3) : so2->columns;
+        render::write_png(so2->out, contact_sheet(tiles, columns));
+        report.summary = {{"command", "library sheet"},
+                          {"output", so2->out},
+                          {"what", so2->what},
+                          {"tiles", tiles.size()}};
+        report.lines.push_back("wrote " + so2->out + " (" + std::to_string(tiles.size()) + " " +
+                               so2->what + ")");
+    });
+}
+
+namespace {
+const CommandRegistrar kLibraryRegistrar(40, add_library_command);
+}  // namespace
+
+}  // namespace oris::cli

@@ -1,0 +1,501 @@
+#include "library/animate.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "library/phonemes.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::library {
+namespace {
+
+constexpr double kKeyMergeS = 1e-9;         // keys closer than this are one key
+constexpr double kMaxDynamicsStepS = 1e-3;  // integration sub-step of the muscle dynamics
+
+std::string lower(std::string_view s) {
+    std::string out(s);
+    std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) {
+        return static_cast<char>(std::tolower(c));
+    });
+    return out;
+}
+
+int code_of(std::string_view c) { return viseme_index(c); }
+
+bool is_rounded(std::string_view c) {
+    return c == "w" || c == "uw" || c == "uh" || c == "ow" || c == "oy" || c == "ao" || c == "yu" ||
+           c == "ur" || c == "or";
+}
+
+bool is_weak(std::string_view c) {  // segments that borrow their lip shape (MODEL.md 11.2)
+    return c == "hx" || c == "ax" || c == "ix" || c == "q" || c == "t" || c == "d" || c == "n" ||
+           c == "k" || c == "g" || c == "nx" || c == "ll" || c == "lx" || c == "el" || c == "en" ||
+           c == "dx" || c == "tx" || c == "dz" || c == "s" || c == "z" || c == "th" || c == "dh";
+}
+
+// Fritsch-Carlson monotone cubic through (x_k, y_k), evaluated at t.
+double monotone_cubic(const std::vector<double>& x,
+                      const std::vector<double>& y,
+                      std::size_t k,
+                      double t,
+                      const std::vector<double>& m) {
+    const double h = x[k + 1] - x[k];
+    const double s = (t - x[k]) / h;
+    const double s2 = s * s, s3 = s2 * s;
+    return (2 * s3 - 3 * s2 + 1) * y[k] + (s3 - 2 * s2 + s) * h * m[k] +
+           (-2 * s3 + 3 * s2) * y[k + 1] + (s3 - s2) * h * m[k + 1];
+}
+
+std::vector<double> fritsch_carlson_tangents(const std::vector<double>& x,
+                                             const std::vector<double>& y) {
+    const std::size_t n = x.size();
+    std::vector<double> m(n, 0.0);
+    if (n < 2) return m;
+    std::vector<double> d(n - 1);
+    for (std::size_t k = 0; k + 1 < n; ++k) d[k] = (y[k + 1] - y[k]) / (x[k + 1] - x[k]);
+    m[0] = d[0];
+    m[n - 1] = d[n - 2];
+    for (std::size_t k = 1; k + 1 < n; ++k)
+        m[k] = (d[k - 1] * d[k] <= 0) ? 0.0 : (d[k - 1] + d[k]) / 2;
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+        if (d[k] == 0) {
+            m[k] = m[k + 1] = 0;
+            continue;
+        }
+        const double a = m[k] / d[k], b = m[k + 1] / d[k];
+        const double r = a * a + b * b;
+        if (r > 9) {
+            const double tau = 3 / std::sqrt(r);
+            m[k] = tau * a * d[k];
+            m[k + 1] = tau * b * d[k];
+        }
+    }
+    return m;
+}
+
+std::vector<Activations> interpolate(const std::vector<Key>& keys,
+                                     const std::vector<double>& times,
+                                     Interpolation how) {
+    std::vector<Activations> out(times.size());
+    const std::size_t n = keys.size();
+    std::vector<double> x(n);
+    for (std::size_t k = 0; k < n; ++k) x[k] = keys[k].time_s;
+    for (int p = 0; p < kActuatorCount; ++p) {
+        std::vector<double> y(n);
+        for (std::size_t k = 0; k < n; ++k) y[k] = keys[k].target[p];
+        const auto m = how == Interpolation::MonotoneCubic ? fritsch_carlson_tangents(x, y)
+                                                           : std::vector<double>{};
+        for (std::size_t i = 0; i < times.size(); ++i) {
+            const double t = times[i];
+            double v;
+            if (t <= x.front()) {
+                v = y.front();
+            } else if (t >= x.back()) {
+                v = y.back();
+            } else {
+                const std::size_t k =
+                    static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) -
+                    1;
+                if (how == Interpolation::Linear) {
+                    const double s = (t - x[k]) / (x[k + 1] - x[k]);
+                    v = y[k] + s * (y[k + 1] - y[k]);
+                } else {
+                    v = monotone_cubic(x, y, k, t, m);
+                }
+            }
+            out[i][p] = v;
+        }
+    }
+    return out;
+}
+
+std::vector<Activations> coarticulate(const std::vector<Key>& keys,
+                                      const std::vector<double>& times,
+                                      const DominanceTable& dom) {
+    std::vector<Activations> out(times.size());
+    std::vector<double> logd(keys.size());
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        const double t = times[i];
+        for (int p = 0; p < kActuatorCount; ++p) {
+            // log-domain weights so far-away segments cannot underflow the denominator to 0
+            double best = -INFINITY;
+            for (std::size_t s = 0; s < keys.size(); ++s) {
+                const auto c = static_cast<std::size_t>(keys[s].code);
+                const double tau = keys[s].time_s - t;  // >= 0: the segment is still to come
+                const double theta =
+                    tau >= 0 ? dom.theta_anticipation_per_s[c] : dom.theta_carryover_per_s[c];
+                const double alpha = dom.alpha[c][static_cast<std::size_t>(p)];
+                logd[s] = alpha > 0 ? std::log(alpha) - theta * std::abs(tau) : -INFINITY;
+                best = std::max(best, logd[s]);
+            }
+            if (!std::isfinite(best)) {
+                out[i][p] = 0;
+                continue;
+            }
+            double num = 0, den = 0;
+            for (std::size_t s = 0; s < keys.size(); ++s) {
+                const double d = std::exp(logd[s] - best);
+                num += d * keys[s].target[p];
+                den += d;
+            }
+            out[i][p] = num / den;
+        }
+    }
+    return out;
+}
+
+std::vector<Activations> dynamics(const std::vector<Key>& keys,
+                                  const std::vector<double>& times,
+                                  double omega,
+                                  double lead) {
+    std::vector<Activations> out(times.size());
+    // the target is the segment's key target, switched on `lead` seconds early
+    auto target_index = [&](double t) {
+        const double u = t + lead;
+        for (std::size_t k = 0; k < keys.size(); ++k)
+            if (u < keys[k].end_s) return k;
+        return keys.size() - 1;
+    };
+    Activations x = keys.front().target, v;
+    double t = 0;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        ORIS_CHECK(i == 0 || times[i] >= times[i - 1], "dynamics: times must be increasing");
+        while (t < times[i] - 1e-12) {
+            const double dt = std::min(kMaxDynamicsStepS, times[i] - t);
+            const Activations& xt = keys[target_index(t)].target;
+            for (int p = 0; p < kActuatorCount; ++p) {
+                // semi-implicit Euler on x'' = w^2 (x_T - x) - 2 w x' (critical damping, m = 1)
+                v[p] += dt * (omega * omega * (xt[p] - x[p]) - 2 * omega * v[p]);
+                x[p] += dt * v[p];
+            }
+            t += dt;
+        }
+        out[i] = x;
+    }
+    return out;
+}
+
+}  // namespace
+
+std::array<double, kEmotionCount> EmotionTrack::weights_at(double t) const {
+    std::array<double, kEmotionCount> w{};
+    for (int e = 0; e < kEmotionCount; ++e) {
+        const EmotionKey* before = nullptr;
+        const EmotionKey* after = nullptr;
+        for (const auto& k : keys) {
+            if (k.emotion != e) continue;
+            if (k.time_s <= t)
+                before = &k;
+            else if (!after)
+                after = &k;
+        }
+        const auto ei = static_cast<std::size_t>(e);
+        if (before && after) {
+            const double s = (t - before->time_s) / (after->time_s - before->time_s);
+            w[ei] = before->weight + s * (after->weight - before->weight);
+        } else if (before) {
+            w[ei] = before->weight;
+        } else if (after) {
+            w[ei] = after->weight;
+        }
+    }
+    return w;
+}
+
+EmotionTrack parse_emotion(std::string_view spec) {
+    EmotionTrack track;
+    std::string s(spec);
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        if (item.empty()) continue;
+        const auto colon = item.find(':');
+        const std::string name = lower(item.substr(0, colon));
+        const int e = emotion_index(name);
+        if (e < 0)
+            throw InvalidInput(
+                "--emotion: '" + name +
+                "' is not an emotion (sadness, fear, contempt, surprise, happiness, anger)");
+        double w = 1.0;
+        if (colon != std::string::npos) {
+            const std::string ws = item.substr(colon + 1);
+            try {
+                std::size_t used = 0;
+                w = std::stod(ws, &used);
+                if (used != ws.size()) throw std::invalid_argument("trailing");
+            } catch (const std::exception&) {
+                throw InvalidInput("--emotion: " + name + ": weight '" + ws + "' is not a number");
+            }
+        }
+        if (!(w >= 0 && w <= 1))
+            throw InvalidInput("--emotion: " + name + ": weight " + std::to_string(w) +
+                               " outside [0, 1]");
+        track.keys.push_back({0.0, e, w});
+    }
+    return track;
+}
+
+EmotionTrack read_emotion_track(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": cannot open the emotion track");
+    EmotionTrack track;
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+        ++n;
+        std::istringstream ls(line);
+        std::string t, name, w;
+        ls >> t;
+        if (t.empty() || t[0] == '#') continue;
+        ls >> name >> w;
+        const std::string at = path.string() + ":" + std::to_string(n);
+        if (w.empty()) throw InvalidInput(at + ": expected 'time_s emotion weight'");
+        EmotionKey k;
+        try {
+            k.time_s = std::stod(t);
+            k.weight = std::stod(w);
+        } catch (const std::exception&) {
+            throw InvalidInput(at + ": time and weight must be numbers");
+        }
+        k.emotion = emotion_index(lower(name));
+        if (k.emotion < 0) throw InvalidInput(at + ": '" + name + "' is not an emotion");
+        if (!std::isfinite(k.time_s) || k.time_s < 0) throw InvalidInput(at + ": bad time " + t);
+        if (!(k.weight >= 0 && k.weight <= 1))
+            throw InvalidInput(at + ": weight " + w + " outside [0, 1]");
+        track.keys.push_back(k);
+    }
+    std::stable_sort(track.keys.begin(),
+                     track.keys.end(),
+                     [](const EmotionKey& a, const EmotionKey& b) { return a.time_s < b.time_s; });
+    return track;
+}
+
+TransitionMode parse_transition_mode(std::string_view name) {
+    const std::string l = lower(name);
+    if (l == "interpolate") return TransitionMode::Interpolate;
+    if (l == "coarticulate") return TransitionMode::Coarticulate;
+    if (l == "dynamics") return TransitionMode::Dynamics;
+    throw InvalidInput("--mode: '" + std::string(name) +
+                       "': expected interpolate, coarticulate or dynamics");
+}
+
+Interpolation parse_interpolation(std::string_view name) {
+    const std::string l = lower(name);
+    if (l == "linear") return Interpolation::Linear;
+    if (l == "cubic" || l == "monotone-cubic") return Interpolation::MonotoneCubic;
+    throw InvalidInput("--interpolation: '" + std::string(name) + "': expected linear or cubic");
+}
+
+DominanceTable default_dominance() {
+    DominanceTable d;
+    for (int v = 0; v < kVisemeCount; ++v) {
+        const std::string_view c = kVisemeCodes[static_cast<std::size_t>(v)];
+        const bool strong = is_closure_code(v) || is_rounded(c);
+        double a = 0.6;
+        if (v == 0)
+            a = 0.5;
+        else if (strong)
+            a = 1.0;
+        else if (is_weak(c))
+            a = 0.2;
+        auto& row = d.alpha[static_cast<std::size_t>(v)];
+        row.fill(a);
+        // strong codes dominate on the speech functions only (ids 1-11); the jaw keeps 0.6
+        if (strong) row[kJawId] = 0.6;
+        if (strong && is_closure_code(v)) row[kJawId] = 1.0;
+        d.theta_anticipation_per_s[static_cast<std::size_t>(v)] = 35.0;
+        d.theta_carryover_per_s[static_cast<std::size_t>(v)] = 35.0;
+    }
+    return d;
+}
+
+void AnimateOptions::validate() const {
+    if (!(fps > 0 && fps <= 1000))
+        throw InvalidInput("fps: " + std::to_string(fps) + " outside (0, 1000]");
+    if (!(speech_weight >= 0 && speech_weight <= 1))
+        throw InvalidInput("speech weight: " + std::to_string(speech_weight) + " outside [0, 1]");
+    if (!(dynamics_omega_per_s > 0 && std::isfinite(dynamics_omega_per_s)))
+        throw InvalidInput("dynamics omega: expected > 0");
+    if (!(dynamics_lead_s >= 0 && dynamics_lead_s < 1))
+        throw InvalidInput("dynamics lead: expected [0, 1) s");
+    if (!(closure_window_fraction >= 0 && closure_window_fraction <= 1))
+        throw InvalidInput("closure window fraction: expected [0, 1]");
+    for (int v = 0; v < kVisemeCount; ++v) {
+        const auto vi = static_cast<std::size_t>(v);
+        for (double a : dominance.alpha[vi])
+            if (!(a >= 0 && std::isfinite(a)))
+                throw InvalidInput("dominance alpha of " + std::string(kVisemeCodes[vi]) +
+                                   ": expected >= 0");
+        if (!(dominance.theta_anticipation_per_s[vi] >= 0) ||
+            !(dominance.theta_carryover_per_s[vi] >= 0))
+            throw InvalidInput("dominance theta of " + std::string(kVisemeCodes[vi]) +
+                               ": expected >= 0");
+    }
+    for (int i = 0; i < kActuatorCount; ++i) {
+        const auto& r = limits.range[static_cast<std::size_t>(i)];
+        if (!(r[0] <= r[1]))
+            throw InvalidInput("limits of " +
+                               std::string(kActuatorNames[static_cast<std::size_t>(i)]));
+    }
+}
+
+std::vector<Key> key_visemes(const PhonemeTimeline& timeline, const VisemeLibrary& lib) {
+    std::vector<Key> keys;
+    const auto& ph = timeline.phones;
+    const int hx = code_of("hx"), q = code_of("q");
+    for (std::size_t i = 0; i < ph.size(); ++i) {
+        Key k;
+        k.start_s = ph[i].start_s;
+        k.end_s = ph[i].end_s;
+        k.time_s = (k.start_s + k.end_s) / 2;
+        k.code = ph[i].code;
+        ORIS_CHECK(k.code >= 0 && k.code < kVisemeCount, "phone code out of range");
+        k.target = lib.visemes[static_cast<std::size_t>(k.code)].contractions;
+        if (k.code == hx) {  // "next V": the lips already take the coming vowel's shape
+            for (std::size_t j = i + 1; j < ph.size() && ph[j].code != 0; ++j)
+                if (is_vowel(ph[j].code)) {
+                    k.target = lib.visemes[static_cast<std::size_t>(ph[j].code)].contractions;
+                    break;
+                }
+        } else if (k.code == q && !keys.empty()) {  // glottal stop: hold the previous posture
+            k.target = keys.back().target;
+        }
+        if (!keys.empty() && k.time_s <= keys.back().time_s + kKeyMergeS) {
+            keys.back().end_s = std::max(keys.back().end_s, k.end_s);
+            continue;
+        }
+        keys.push_back(k);
+    }
+    if (keys.empty()) {  // an empty transcript: rest
+        Key k;
+        k.target = lib.visemes[0].contractions;
+        keys.push_back(k);
+    }
+    return keys;
+}
+
+bool is_closure_code(int code) {
+    if (code < 0 || code >= kVisemeCount) return false;
+    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
+    return c == "p" || c == "b" || c == "m" || c == "f" || c == "v";
+}
+
+std::vector<int> closure_actuators(int code) {
+    if (!is_closure_code(code)) return {};
+    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
+    // /f v/: the jaw and depressor labii take the lower lip off the teeth
+    if (c == "f" || c == "v") return {kJawId, 4, 5};
+    // /p b m/: also the upper-lip raisers (levator labii superioris, LLSAN), which part the lips
+    return {kJawId, 4, 5, 6, 7, 12, 13};
+}
+
+double closure_window(const Key& key, double t, double fraction, double plateau_s) {
+    const double p = std::max(plateau_s, kKeyMergeS);
+    const double h = std::max(fraction * (key.end_s - key.start_s) / 2, 2 * p);
+    const double d = std::abs(t - key.time_s);
+    if (d <= p) return 1.0;
+    if (d >= h) return 0.0;
+    return 0.5 * (1 + std::cos(std::numbers::pi * (d - p) / (h - p)));
+}
+
+void enforce_closures(std::vector<Activations>& speech,
+                      const std::vector<Key>& keys,
+                      const std::vector<double>& times,
+                      double fraction,
+                      double plateau_s) {
+    for (const auto& k : keys) {
+        if (!is_closure_code(k.code)) continue;
+        const auto channels = closure_actuators(k.code);
+        for (std::size_t i = 0; i < times.size(); ++i) {
+            const double w = closure_window(k, times[i], fraction, plateau_s);
+            if (w <= 0) continue;
+            for (int p : channels) speech[i][p] += w * (k.target[p] - speech[i][p]);
+        }
+    }
+}
+
+std::vector<Activations> speech_trajectory(const std::vector<Key>& keys,
+                                           const std::vector<double>& times,
+                                           const AnimateOptions& o) {
+    ORIS_CHECK(!keys.empty(), "speech_trajectory: no keys");
+    switch (o.mode) {
+        case TransitionMode::Interpolate:
+            return interpolate(keys, times, o.interpolation);
+        case TransitionMode::Coarticulate:
+            return coarticulate(keys, times, o.dominance);
+        case TransitionMode::Dynamics:
+            return dynamics(keys, times, o.dynamics_omega_per_s, o.dynamics_lead_s);
+    }
+    return {};
+}
+
+std::vector<Activations> blend_emotion(const std::vector<Activations>& speech,
+                                       const std::vector<Key>& keys,
+                                       const std::vector<double>& times,
+                                       const EmotionTrack& mood,
+                                       const VisemeLibrary& lib,
+                                       const AnimateOptions& o) {
+    std::vector<Activations> out(speech.size());
+    const double wv = o.speech_weight;
+    for (std::size_t i = 0; i < speech.size(); ++i) {
+        const double t = times[i];
+        std::array<double, kActuatorCount> kappa{};
+        for (const auto& k : keys) {
+            if (!is_closure_code(k.code)) continue;
+            const double w = closure_window(k, t, o.closure_window_fraction, 0.5 / o.fps);
+            if (w <= 0) continue;
+            for (int p : closure_actuators(k.code))
+                kappa[static_cast<std::size_t>(p)] =
+                    std::max(kappa[static_cast<std::size_t>(p)], w);
+        }
+        const auto we = mood.weights_at(t);
+        for (int p = 0; p < kActuatorCount; ++p) {
+            const auto pi = static_cast<std::size_t>(p);
+            double m = wv * speech[i][p];
+            for (int e = 0; e < kEmotionCount; ++e) {
+                const auto ei = static_cast<std::size_t>(e);
+                if (we[ei] == 0) continue;
+                m += we[ei] * (1 - wv * kappa[pi]) * lib.emotions[ei].contractions[p];
+            }
+            const auto& r = o.limits.range[pi];
+            out[i][p] = std::clamp(m, r[0], r[1]);
+        }
+    }
+    return out;
+}
+
+std::vector<double> frame_times(double duration_s, double fps) {
+    const auto n =
+        std::max<long long>(1, static_cast<long long>(std::ceil(duration_s * fps - 1e-9)));
+    std::vector<double> t(static_cast<std::size_t>(n));
+    for (long long i = 0; i < n; ++i) t[static_cast<std::size_t>(i)] = static_cast<double>(i) / fps;
+    return t;
+}
+
+std::vector<AnimationFrame> animate_at(const PhonemeTimeline& timeline,
+                                       const VisemeLibrary& lib,
+                                       const EmotionTrack& mood,
+                                       const AnimateOptions& options,
+                                       const std::vector<double>& times) {
+    options.validate();
+    const auto keys = key_visemes(timeline, lib);
+    auto speech = speech_trajectory(keys, times, options);
+    enforce_closures(speech, keys, times, options.closure_window_fraction, 0.5 / options.fps);
+    const auto blended = blend_emotion(speech, keys, times, mood, lib, options);
+    std::vector<AnimationFrame> frames(times.size());
+    for (std::size_t i = 0; i < times.size(); ++i) frames[i] = {times[i], blended[i]};
+    return frames;
+}
+
+std::vector<AnimationFrame> animate(const PhonemeTimeline& timeline,
+                                    const VisemeLibrary& lib,
+                                    const EmotionTrack& mood,
+                                    const AnimateOptions& options) {
+    options.validate();
+    return animate_at(timeline, lib, mood, options, frame_times(timeline.end_s(), options.fps));
+}
+
+}  // namespace oris::library

@@ -1,0 +1,88 @@
+#include "library/lip_checks.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "library/viseme_library.h"
+
+namespace oris::library {
+namespace {
+
+std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return b;
+}
+
+}  // namespace
+
+LipRequirement lip_requirement(int code) {
+    if (code < 0 || code >= kVisemeCount) return LipRequirement::None;
+    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
+    if (c == "p" || c == "b" || c == "m") return LipRequirement::Closed;
+    if (c == "f" || c == "v") return LipRequirement::TeethTuck;
+    if (c == "w" || c == "uw" || c == "uh") return LipRequirement::RoundedProtruded;
+    if (c == "ow" || c == "oy" || c == "ao") return LipRequirement::Rounded;
+    if (c == "aa" || c == "ah" || c == "ae" || c == "ay" || c == "aw") return LipRequirement::Open;
+    return LipRequirement::None;
+}
+
+LipCheck check_lips(LipRequirement req,
+                    const LipDimensions& mm,
+                    const LipDimensions& rest_mm,
+                    double s) {
+    auto need = [&](LipDim d, const LipDimensions& x) -> std::optional<double> { return x[d]; };
+    LipCheck out;
+    switch (req) {
+        case LipRequirement::None:
+            out.pass = true;
+            out.what = "no lip requirement";
+            return out;
+        case LipRequirement::Closed: {
+            const auto h = need(LipDim::Openness, mm), h0 = need(LipDim::Openness, rest_mm);
+            if (!h || !h0) break;
+            out.pass = *h < kClosedOpennessMm;
+            out.what = "openness " + fmt(*h) + " mm < " + fmt(kClosedOpennessMm) + " mm";
+            return out;
+        }
+        case LipRequirement::TeethTuck: {
+            const auto l = need(LipDim::LowerDrop, mm), h0 = need(LipDim::Openness, rest_mm),
+                       u = need(LipDim::UpperRaise, mm);
+            if (!l || !h0 || !u) break;
+            // lower lip inner edge y66 = y66_rest - L; teeth line = y62_rest - t
+            const double t = kUpperTeethShowFraction * s;
+            const double gap = *l + *h0 - t;  // > 0: the lower lip is below the teeth line
+            out.pass = gap <= 1e-9 && *u >= 0;
+            out.what = "lower lip " + fmt(-gap) + " mm above the teeth line (" + fmt(t) +
+                       " mm below the resting upper lip), upper lip raise " + fmt(*u) + " mm";
+            return out;
+        }
+        case LipRequirement::Rounded:
+        case LipRequirement::RoundedProtruded: {
+            const auto w = need(LipDim::Width, mm), w0 = need(LipDim::Width, rest_mm);
+            const auto pr = need(
+                req == LipRequirement::Rounded ? LipDim::ProtrusionUpper : LipDim::Protrusion, mm);
+            if (!w || !w0 || !pr) break;
+            const double narrowing = *w0 - *w;
+            out.pass = narrowing >= kRoundedNarrowingFraction * s && *pr > 0;
+            out.what = "width " + fmt(narrowing) + " mm narrower (need " +
+                       fmt(kRoundedNarrowingFraction * s) + "), " +
+                       (req == LipRequirement::Rounded ? "upper-lip protrusion " : "protrusion ") +
+                       fmt(*pr) + " mm (need > 0)";
+            return out;
+        }
+        case LipRequirement::Open: {
+            const auto h = need(LipDim::Openness, mm), h0 = need(LipDim::Openness, rest_mm);
+            if (!h || !h0) break;
+            out.pass = *h - *h0 >= kOpenVowelFraction * s;
+            out.what = "openness " + fmt(*h - *h0) + " mm above rest (need " +
+                       fmt(kOpenVowelFraction * s) + ")";
+            return out;
+        }
+    }
+    out.pass = false;
+    out.what = "lip dimension missing";
+    return out;
+}
+
+}  // namespace oris::library

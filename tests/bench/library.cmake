@@ -1,0 +1,7 @@
+# Speech animation speed (issue 4): contractions-to-mesh per frame and rendered frames per second.
+add_executable(bench_library ${CMAKE_CURRENT_LIST_DIR}/library_bench.cpp)
+target_link_libraries(bench_library PRIVATE oris::library oris::render benchmark::benchmark oris_warnings)
+target_compile_definitions(bench_library PRIVATE ORIS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples"
+                          ORIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+target_include_directories(bench_library PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(bench_library PRIVATE -Wno-maybe-uninitialized)

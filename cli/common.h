@@ -19,6 +19,8 @@ namespace oris::cli {
 struct Report {
     nlohmann::ordered_json summary = nlohmann::ordered_json::object();
     std::vector<std::string> lines;
+    //! Exit code of a command that ran but whose result is a failure (oris validate: 3).
+    int exit_code = 0;
 };
 
 //! Parses "name=value,name=value" into contractions; checks each name and range against the rig.

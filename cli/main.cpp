@@ -60,10 +60,10 @@ int main(int argc, char** argv) {
         return 1;
     }
     if (json) {
-        report.summary["ok"] = true;
+        report.summary["ok"] = report.exit_code == 0;
         std::cout << report.summary.dump(2) << '\n';
     } else {
         for (const auto& l : report.lines) std::cout << l << '\n';
     }
-    return 0;
+    return report.exit_code;
 }

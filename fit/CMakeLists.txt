@@ -1,0 +1,26 @@
+# oris_fit: speech muscle contractions from lip dimensions (Ceres; Ceres and Eigen stay private).
+find_package(Ceres REQUIRED)
+
+oris_add_module(fit
+  SOURCES
+    lip_model.cpp
+    fit_pose.cpp
+    fit_track.cpp
+    viseme_targets.cpp
+    activation_track_io.cpp
+  PUBLIC oris::rig
+  PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
+# Third-party headers are SYSTEM so their warnings are not ours (Ceres, and Eigen under it).
+foreach(dep Ceres::ceres Eigen3::Eigen)
+  if(TARGET ${dep})
+    get_target_property(_inc ${dep} INTERFACE_INCLUDE_DIRECTORIES)
+    if(_inc)
+      set_target_properties(${dep} PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_inc}")
+    endif()
+  endif()
+endforeach()
+# GCC 12 false positive in OpenMesh's Property.hh (rig/mesh.h), as on oris_rig.
+target_compile_options(oris_fit PRIVATE -Wno-maybe-uninitialized)
+
+set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_fit.cpp)
+set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS oris::fit oris::trackio)

@@ -1,0 +1,149 @@
+#include "fit/viseme_targets.h"
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "fit/fit_pose.h"
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::fit {
+namespace {
+
+// ordered: targets keep the file's order
+using json = nlohmann::ordered_json;
+using nlohmann::ordered_json;
+
+LipDimensions dims_from(const json& j, const std::string& where) {
+    LipDimensions d;
+    if (j.is_null()) return d;
+    if (!j.is_object()) throw InvalidInput(where + ": expected an object of lip dimensions");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+        const auto dim = find_lip_dim(it.key());
+        if (!dim) throw InvalidInput(where + "." + it.key() + ": unknown lip dimension");
+        if (it.value().is_null()) continue;
+        if (!it.value().is_number())
+            throw InvalidInput(where + "." + it.key() + ": expected a number or null, got " +
+                               it.value().dump());
+        const double v = it.value().get<double>();
+        if (!std::isfinite(v)) throw InvalidInput(where + "." + it.key() + ": not a finite number");
+        d[*dim] = v;
+    }
+    return d;
+}
+
+ordered_json dims_json(const LipDimensions& d, const std::string& where) {
+    ordered_json j = ordered_json::object();
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const auto& v = d.mm[static_cast<std::size_t>(i)];
+        const std::string name(kLipDimNames[static_cast<std::size_t>(i)]);
+        if (v && !std::isfinite(*v))
+            throw InvalidInput(where + "." + name + ": not a finite number");
+        j[name] = v ? ordered_json(*v) : ordered_json(nullptr);
+    }
+    return j;
+}
+
+}  // namespace
+
+VisemeTargets read_viseme_targets(const std::filesystem::path& path) {
+    const std::string file = path.string();
+    std::ifstream in(path);
+    if (!in) throw IoError(file + ": cannot open");
+    json j;
+    try {
+        j = json::parse(in);
+    } catch (const json::exception& e) {
+        throw IoError(file + ": not valid JSON: " + e.what());
+    }
+    if (!j.is_object() || j.value("format", "") != "oris-viseme-targets")
+        throw InvalidInput(file + ": format: expected \"oris-viseme-targets\"");
+    VisemeTargets t;
+    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() != 1)
+        throw InvalidInput(file + ": version: expected 1");
+    t.version = 1;
+    if (j.contains("source") && j["source"].is_string()) t.source = j["source"].get<std::string>();
+    if (!j.contains("phone_set") || !j["phone_set"].is_string())
+        throw InvalidInput(file + ": phone_set: expected a string (\"arpabet\", \"dectalk\", ...)");
+    t.phone_set = j["phone_set"].get<std::string>();
+    if (j.contains("face_scale_mm") && !j["face_scale_mm"].is_null()) {
+        const auto& s = j["face_scale_mm"];
+        if (!s.is_number() || !std::isfinite(s.get<double>()) || s.get<double>() <= 0)
+            throw InvalidInput(file + ": face_scale_mm: expected a number > 0 or null, got " +
+                               s.dump());
+        t.face_scale_mm = s.get<double>();
+    }
+    if (!j.contains("targets") || !j["targets"].is_object())
+        throw InvalidInput(file + ": targets: expected an object keyed by phone label");
+    for (auto it = j["targets"].begin(); it != j["targets"].end(); ++it) {
+        const std::string where = file + ": targets." + it.key();
+        const json& e = it.value();
+        if (!e.is_object()) throw InvalidInput(where + ": expected an object");
+        for (auto k = e.begin(); k != e.end(); ++k)
+            if (k.key() != "mm" && k.key() != "normalised" && k.key() != "spread_mm" &&
+                k.key() != "samples" && k.key() != "frames")
+                throw InvalidInput(where + "." + k.key() +
+                                   ": unknown field (expected mm, normalised, spread_mm, "
+                                   "samples, frames)");
+        VisemeTarget v;
+        v.label = it.key();
+        v.mm = dims_from(e.value("mm", json()), where + ".mm");
+        v.normalised = dims_from(e.value("normalised", json()), where + ".normalised");
+        v.spread_mm = dims_from(e.value("spread_mm", json()), where + ".spread_mm");
+        bool any_mm = false, any_norm = false;
+        for (const auto& x : v.mm.mm) any_mm = any_mm || x.has_value();
+        for (const auto& x : v.normalised.mm) any_norm = any_norm || x.has_value();
+        if (!any_mm && !any_norm)
+            throw InvalidInput(where + ": no dimension observed in mm or normalised");
+        if (any_mm) check_target(v.mm, where + ".mm");
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto& s = v.spread_mm.mm[static_cast<std::size_t>(i)];
+            if (s && *s < 0)
+                throw InvalidInput(where + ".spread_mm." +
+                                   std::string(kLipDimNames[static_cast<std::size_t>(i)]) +
+                                   ": a spread cannot be negative");
+        }
+        if (e.contains("samples")) {
+            if (!e["samples"].is_number_integer() || e["samples"].get<int>() < 0)
+                throw InvalidInput(where + ".samples: expected an integer >= 0");
+            v.samples = e["samples"].get<int>();
+        }
+        if (e.contains("frames")) {
+            if (!e["frames"].is_array())
+                throw InvalidInput(where + ".frames: expected an array of frame indices");
+            for (const auto& f : e["frames"]) {
+                if (!f.is_number_integer() || f.get<int>() < 0)
+                    throw InvalidInput(where + ".frames: expected frame indices >= 0, got " +
+                                       f.dump());
+                v.frames.push_back(f.get<int>());
+            }
+        }
+        t.targets.push_back(std::move(v));
+    }
+    return t;
+}
+
+void write_viseme_targets(const std::filesystem::path& path, const VisemeTargets& t) {
+    ordered_json j;
+    j["format"] = "oris-viseme-targets";
+    j["version"] = 1;
+    j["source"] = t.source;
+    j["phone_set"] = t.phone_set;
+    j["face_scale_mm"] = t.face_scale_mm ? ordered_json(*t.face_scale_mm) : ordered_json(nullptr);
+    ordered_json targets = ordered_json::object();
+    for (const auto& v : t.targets) {
+        const std::string where = "targets." + v.label;
+        targets[v.label] = {{"mm", dims_json(v.mm, where + ".mm")},
+                            {"normalised", dims_json(v.normalised, where + ".normalised")},
+                            {"spread_mm", dims_json(v.spread_mm, where + ".spread_mm")},
+                            {"samples", v.samples},
+                            {"frames", v.frames}};
+    }
+    j["targets"] = targets;
+    const std::string text = j.dump(2) + "\n";
+    write_file_atomically(path, [&](std::ostream& os) { os << text; });
+}
+
+}  // namespace oris::fit

@@ -45,7 +45,6 @@ using detail::GlApi;
 
 // ---- look ------------------------------------------------------------------------------------
 
-constexpr double kFovYDegrees = 25.0;
 constexpr double kFramingMargin = 1.06;    // the framed sphere keeps a thin border around it
 constexpr double kThreeQuarterYaw = 45.0;  // degrees from the front toward the subject's right
 constexpr double kThreeQuarterPitch = 12.0;  // degrees above the horizontal
@@ -515,7 +514,7 @@ Camera make_camera(const RenderMesh& mesh, const RenderOptions& options, int wid
     if (!(frame.radius > 1e-9)) frame.radius = 1.0;  // a single point: any scale will do
 
     const double aspect = static_cast<double>(width) / static_cast<double>(height);
-    const double half_y = glm::radians(kFovYDegrees) / 2.0;
+    const double half_y = glm::radians(options.fov_y_degrees) / 2.0;
     const double half_x = std::atan(aspect * std::tan(half_y));
     const double distance = kFramingMargin * frame.radius / std::sin(std::min(half_x, half_y));
 
@@ -659,6 +658,9 @@ void validate(const RenderMesh& mesh, const RenderOptions& options) {
                                "]: endpoint is not finite");
     if (!finite(options.target) || !std::isfinite(options.radius))
         throw InvalidInput("RenderOptions.target/radius: not finite");
+    if (!(options.fov_y_degrees > 0.1 && options.fov_y_degrees < 120.0))
+        throw InvalidInput("RenderOptions.fov_y_degrees = " + std::to_string(options.fov_y_degrees) +
+                           ": expected 0.1 < value < 120");
 }
 
 }  // namespace
@@ -893,6 +895,13 @@ Image Renderer::Impl::draw(const RenderMesh& mesh, const RenderOptions& options)
         gl.Enable(GL_DEPTH_TEST);
         gl.DepthFunc(GL_LESS);
         gl.UseProgram(mesh_program);
+        std::array<glm::vec3, 4> linear{};  // albedos in linear space; the lip's is an option
+        for (std::size_t i = 0; i < linear.size(); ++i)
+            linear[i] = glm::pow(i == static_cast<std::size_t>(Region::Lip)
+                                     ? glm::clamp(options.lip_rgb, glm::vec3(0.0f), glm::vec3(1.0f))
+                                     : kRegionAlbedo[i],
+                                 glm::vec3(2.2f));
+        gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), 4, glm::value_ptr(linear[0]));
         const glm::mat4 view(camera.view), projection(camera.projection);
         gl.UniformMatrix4fv(u_view, 1, GL_FALSE, glm::value_ptr(view));
         gl.UniformMatrix4fv(u_projection, 1, GL_FALSE, glm::value_ptr(projection));

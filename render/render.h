@@ -46,6 +46,12 @@ struct RenderOptions {
     glm::dvec3 target{0.0};
     double radius = 0.0;
     glm::vec3 background{0.18f, 0.20f, 0.24f};
+    //! Albedo of Region::Lip, sRGB 0..1 (a saturated paint colour makes painted-lip test clips).
+    glm::vec3 lip_rgb{0.74f, 0.23f, 0.26f};
+    //! Vertical field of view, degrees, in (0.1, 120). The camera keeps the framing, so a narrow
+    //! field puts it far away: at 0.5 degrees and a 38 mm radius it stands ~9 m off, so scale varies
+    //! by ~0.2 % over 20 mm of depth (nearly orthographic).
+    double fov_y_degrees = 25.0;
 };
 
 //! An 8-bit RGB image, rows top to bottom.

@@ -1,0 +1,53 @@
+#pragma once
+//! \file Private: dlib face detection + 68-point landmarks, followed from frame to frame.
+//! Compiled with -O2 in every build type (dlib at -O0 is ~300x slower).
+
+#include <array>
+#include <filesystem>
+#include <memory>
+
+#include <glm/glm.hpp>
+#include <opencv2/core.hpp>
+
+namespace oris::capture::detail {
+
+using Landmarks68 = std::array<glm::dvec2, 68>;  //!< image pixels, x right, y down
+
+struct TrackerSettings {
+    int redetect_every = 25;      //!< confirm with the detector every N tracked frames
+    double min_appearance = 0.55; //!< patch correlation below this: the face is lost
+};
+
+struct TrackResult {
+    bool found = false;
+    bool detected = false;   //!< the detector ran and found the face on this frame
+    double confidence = 0;   //!< 0..1: 1 on a detection, else the patch correlation
+    Landmarks68 points{};
+};
+
+//! Follows one face. Tracking: the shape predictor runs on a box predicted from the previous
+//! landmarks; an eyes-and-nose patch, warped to a canonical frame by the eye corners, is
+//! correlated with the patch of the last detection; below `min_appearance` (or with the eyes
+//! outside the image) the face is lost and the full-frame detector runs until it comes back.
+class FaceTracker {
+public:
+    //! \throw oris::IoError when the model file is missing or is not a dlib shape predictor.
+    FaceTracker(const std::filesystem::path& model, const TrackerSettings& settings);
+    ~FaceTracker();
+    FaceTracker(const FaceTracker&) = delete;
+    FaceTracker& operator=(const FaceTracker&) = delete;
+
+    //! One 8-bit grey frame. Frames must come in order.
+    TrackResult track(const cv::Mat& grey);
+    //! Forget the face (next frame runs the full detector).
+    void reset();
+
+    int detector_runs() const;
+    int lost_count() const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace oris::capture::detail

@@ -1,0 +1,126 @@
+#include "capture/key_postures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "rig/vocab/atomic_file.h"
+
+namespace oris::capture {
+namespace {
+
+bool in(const std::string& p, std::initializer_list<const char*> set) {
+    return std::any_of(set.begin(), set.end(), [&](const char* s) { return p == s; });
+}
+
+double value(const LipFrame& f, LipDim d) { return f.mm[d].value_or(0.0); }
+
+nlohmann::ordered_json dims_json(const LipDimensions& d) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const auto& v = d.mm[static_cast<std::size_t>(i)];
+        j[std::string(kLipDimNames[static_cast<std::size_t>(i)])] = v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
+    }
+    return j;
+}
+
+}  // namespace
+
+KeyRule key_rule(const std::string& p) {
+    if (in(p, {"p", "b", "m", "f", "v"})) return KeyRule::MinOpenness;
+    if (in(p, {"aa", "ae", "ah", "ao", "aw", "ay", "eh", "er"})) return KeyRule::MaxOpenness;
+    if (in(p, {"w", "uw", "uh", "ow", "oy", "r", "sh", "zh", "ch", "jh"})) return KeyRule::MinWidth;
+    if (in(p, {"iy", "ih", "ey", "y"})) return KeyRule::MaxWidth;
+    return KeyRule::Middle;
+}
+
+std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<TimedLabel>& phones) {
+    std::vector<KeyPosture> out;
+    for (const auto& seg : phones) {
+        if (seg.label == "sil") continue;
+        KeyPosture k{seg, std::nullopt};
+        std::vector<int> inside;
+        for (const auto& f : track.frames)
+            if (f.valid && f.time_s >= seg.start_s && f.time_s < seg.end_s) inside.push_back(f.index);
+        if (inside.empty()) {  // shorter than a frame: the valid frame nearest its middle
+            const double mid = 0.5 * (seg.start_s + seg.end_s);
+            const double frame_s = track.fps > 0 ? 1.0 / track.fps : 0.04;
+            for (const auto& f : track.frames)
+                if (f.valid && std::abs(f.time_s - mid) <= 0.5 * frame_s + 1e-9) inside.push_back(f.index);
+        }
+        if (!inside.empty()) {
+            const auto& fr = track.frames;
+            auto by = [&](LipDim d, bool smallest) {
+                return *std::min_element(inside.begin(), inside.end(), [&](int a, int b) {
+                    const double va = value(fr[static_cast<std::size_t>(a)], d), vb = value(fr[static_cast<std::size_t>(b)], d);
+                    return smallest ? va < vb : va > vb;
+                });
+            };
+            switch (key_rule(seg.label)) {
+                case KeyRule::MinOpenness: k.frame = by(LipDim::Openness, true); break;
+                case KeyRule::MaxOpenness: k.frame = by(LipDim::Openness, false); break;
+                case KeyRule::MinWidth: k.frame = by(LipDim::Width, true); break;
+                case KeyRule::MaxWidth: k.frame = by(LipDim::Width, false); break;
+                case KeyRule::Middle: k.frame = inside[inside.size() / 2]; break;
+            }
+        }
+        out.push_back(k);
+    }
+    return out;
+}
+
+std::vector<PhoneTarget> pool_targets(const LipTrack& track, const std::vector<KeyPosture>& keys) {
+    std::map<std::string, std::vector<int>> by_phone;
+    for (const auto& k : keys)
+        if (k.frame) by_phone[k.segment.label].push_back(*k.frame);
+    std::vector<PhoneTarget> out;
+    for (const auto& [phone, frames] : by_phone) {
+        PhoneTarget t;
+        t.phone = phone;
+        t.frames = frames;
+        t.samples = static_cast<int>(frames.size());
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto d = static_cast<std::size_t>(i);
+            double sum = 0, sum_n = 0, sum2 = 0;
+            int n = 0;
+            for (int f : frames) {
+                const auto& fr = track.frames[static_cast<std::size_t>(f)];
+                if (!fr.mm.mm[d]) continue;
+                sum += *fr.mm.mm[d];
+                sum2 += *fr.mm.mm[d] * *fr.mm.mm[d];
+                sum_n += fr.normalised.mm[d].value_or(0.0);
+                ++n;
+            }
+            if (n == 0) continue;  // not observed (protrusion without a profile view)
+            const double mean = sum / n;
+            t.mean_mm.mm[d] = mean;
+            t.mean_normalised.mm[d] = sum_n / n;
+            t.spread_mm.mm[d] = std::sqrt(std::max(0.0, sum2 / n - mean * mean));
+        }
+        out.push_back(std::move(t));
+    }
+    return out;
+}
+
+void write_targets(const std::filesystem::path& path, const LipTrack& track, const std::vector<PhoneTarget>& targets) {
+    nlohmann::ordered_json j;
+    j["format"] = "oris-viseme-targets";
+    j["version"] = 1;
+    j["source"] = track.source;
+    j["phone_set"] = "arpabet";
+    const double s_mm = track.face_scale_px * track.mm_per_px;
+    j["face_scale_mm"] = s_mm > 0 && std::isfinite(s_mm) ? nlohmann::ordered_json(s_mm) : nlohmann::ordered_json();
+    nlohmann::ordered_json t = nlohmann::ordered_json::object();
+    for (const auto& p : targets)
+        t[p.phone] = {{"mm", dims_json(p.mean_mm)},
+                      {"normalised", dims_json(p.mean_normalised)},
+                      {"spread_mm", dims_json(p.spread_mm)},
+                      {"samples", p.samples},
+                      {"frames", p.frames}};
+    j["targets"] = t;
+    write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+}
+
+}  // namespace oris::capture

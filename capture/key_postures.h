@@ -1,0 +1,56 @@
+#pragma once
+//! \file Key postures: the extreme lip posture of each phone segment of a timed transcript,
+//! pooled per phone into viseme targets (the targets.json that `oris fit` reads).
+//!
+//! targets.json: {"format": "oris-viseme-targets", "version": 1, "source": <video>,
+//!   "phone_set": "arpabet", "face_scale_mm": <s in mm> | null,
+//!   "targets": {"<phone>": {"mm": {<dims>}, "normalised": {<dims>}, "spread_mm": {<dims>},
+//!                           "samples": n, "frames": [key frame indices]}, ...}}
+//! Dimension objects are keyed by the names of rig/vocab/lip_dimensions.h; null = not observed.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "capture/transcript.h"
+#include "rig/vocab/lip_track.h"
+
+namespace oris::capture {
+
+//! Which frame of a segment is its key posture.
+enum class KeyRule {
+    MinOpenness,  //!< bilabials p b m (closure), labiodentals f v (lip on teeth)
+    MaxOpenness,  //!< open vowels aa ae ah ao aw ay eh er
+    MinWidth,     //!< rounded: w uw uh ow oy r sh zh ch jh
+    MaxWidth,     //!< spread vowels iy ih ey y
+    Middle,       //!< other consonants: the middle valid frame
+};
+
+//! The rule for a lowercase ARPAbet phone (stress digits dropped).
+KeyRule key_rule(const std::string& phone);
+
+struct KeyPosture {
+    TimedLabel segment;
+    std::optional<int> frame;  //!< index into the track's frames; empty when no valid frame lies in it
+};
+
+//! One key frame per non-silence segment: among the valid frames whose time lies in
+//! [start, end) (or the valid frame nearest the segment's middle when the segment is shorter
+//! than a frame), the one the segment's rule picks.
+std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<TimedLabel>& phones);
+
+struct PhoneTarget {
+    std::string phone;
+    LipDimensions mean_mm, mean_normalised, spread_mm;  //!< spread: population standard deviation
+    int samples = 0;
+    std::vector<int> frames;
+};
+
+//! Pools key postures per phone (alphabetical order); segments without a key frame are left out.
+std::vector<PhoneTarget> pool_targets(const LipTrack& track, const std::vector<KeyPosture>& keys);
+
+//! Writes targets.json atomically. \throw oris::IoError when it cannot be written.
+void write_targets(const std::filesystem::path& path, const LipTrack& track, const std::vector<PhoneTarget>& targets);
+
+}  // namespace oris::capture

@@ -1,0 +1,142 @@
+#include "capture/transcript.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include "rig/vocab/errors.h"
+
+namespace oris::capture {
+namespace {
+
+constexpr std::array<std::string_view, 39> kArpabet = {
+    "aa", "ae", "ah", "ao", "aw", "ay", "b",  "ch", "d", "dh", "eh", "er", "ey",
+    "f",  "g",  "hh", "ih", "iy", "jh", "k",  "l",  "m", "n",  "ng", "ow", "oy",
+    "p",  "r",  "s",  "sh", "t",  "th", "uh", "uw", "v", "w",  "y",  "z",  "zh"};
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return s;
+}
+
+}  // namespace
+
+bool is_silence(const std::string& label) {
+    const std::string l = lower(label);
+    return l == "sil" || l == "sp" || l == "pau" || l == "h#" || l == "#" || l == "<sil>";
+}
+
+std::string plain_phone(const std::string& phone) {
+    std::string p = lower(phone);
+    if (!p.empty() && std::isdigit(static_cast<unsigned char>(p.back()))) p.pop_back();
+    return p;
+}
+
+bool is_arpabet(const std::string& label) {
+    const std::string p = plain_phone(label);
+    return std::find(kArpabet.begin(), kArpabet.end(), p) != kArpabet.end();
+}
+
+std::vector<TimedLabel> read_transcript(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": cannot read transcript");
+    const bool align = path.extension() == ".align";
+    const double unit = align ? 1.0 / kAlignTicksPerSecond : 1.0;
+    std::vector<TimedLabel> out;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        const auto first = line.find_first_not_of(" \t\r");
+        if (first == std::string::npos || line[first] == '#') continue;
+        std::istringstream s(line);
+        double a = 0, b = 0;
+        std::string label, extra;
+        const std::string where = path.string() + ":" + std::to_string(number) + ": ";
+        if (!(s >> a >> b >> label))
+            throw InvalidInput(where + "expected `start end label`" +
+                               (align ? " (times in 1/25000 s)" : " (times in seconds)") + ", got '" + line + "'");
+        if (s >> extra) throw InvalidInput(where + "expected `start end label`, got more fields: '" + line + "'");
+        if (!(b >= a)) throw InvalidInput(where + "end time before start time");
+        TimedLabel t{a * unit, b * unit, lower(label)};
+        if (!out.empty() && t.start_s + 1e-9 < out.back().start_s)
+            throw InvalidInput(where + "times go backwards (labels must be in time order)");
+        out.push_back(t);
+    }
+    if (out.empty()) throw InvalidInput(path.string() + ": transcript has no labels");
+    return out;
+}
+
+PronouncingDictionary PronouncingDictionary::load(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": cannot read the pronouncing dictionary");
+    PronouncingDictionary d;
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        ++number;
+        std::istringstream s(line);
+        std::string word, phone;
+        if (!(s >> word) || word.rfind(";;;", 0) == 0) continue;
+        if (word.back() == ')') continue;  // alternate pronunciation "word(2)"
+        std::vector<std::string> phones;
+        while (s >> phone) {
+            if (phone == "#") break;  // comment to the end of the line
+            if (!is_arpabet(phone))
+                throw InvalidInput(path.string() + ":" + std::to_string(number) + ": '" + phone + "' is not an ARPAbet phone");
+            phones.push_back(plain_phone(phone));
+        }
+        if (phones.empty())
+            throw InvalidInput(path.string() + ":" + std::to_string(number) + ": entry '" + word + "' has no phone");
+        d.words_.emplace(lower(word), std::move(phones));
+    }
+    if (d.words_.empty()) throw InvalidInput(path.string() + ": no dictionary entries");
+    return d;
+}
+
+std::optional<std::vector<std::string>> PronouncingDictionary::phones(const std::string& word) const {
+    const auto it = words_.find(lower(word));
+    if (it == words_.end()) return std::nullopt;
+    return it->second;
+}
+
+std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {
+    std::vector<TimedLabel> out;
+    for (const auto& w : words) {
+        if (is_silence(w.label)) {
+            out.push_back({w.start_s, w.end_s, "sil"});
+            continue;
+        }
+        const auto phones = dict.phones(w.label);
+        if (!phones) {
+            std::ostringstream s;
+            s << "transcript: word '" << w.label << "' at " << w.start_s << " s is not in the pronouncing dictionary";
+            throw InvalidInput(s.str());
+        }
+        const double step = (w.end_s - w.start_s) / static_cast<double>(phones->size());
+        for (std::size_t i = 0; i < phones->size(); ++i)
+            out.push_back({w.start_s + step * static_cast<double>(i),
+                           i + 1 == phones->size() ? w.end_s : w.start_s + step * static_cast<double>(i + 1),
+                           (*phones)[i]});
+    }
+    return out;
+}
+
+std::vector<TimedLabel> phones_as_given(const std::vector<TimedLabel>& labels) {
+    std::vector<TimedLabel> out;
+    for (const auto& l : labels) {
+        if (is_silence(l.label)) {
+            out.push_back({l.start_s, l.end_s, "sil"});
+            continue;
+        }
+        if (!is_arpabet(l.label))
+            throw InvalidInput("transcript: '" + l.label + "' is not an ARPAbet phone (use a word transcript for words)");
+        out.push_back({l.start_s, l.end_s, plain_phone(l.label)});
+    }
+    return out;
+}
+
+}  // namespace oris::capture

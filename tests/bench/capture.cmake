@@ -1,0 +1,8 @@
+# bench_capture: frames per second of `oris capture` on the bundled GRID clips, side by side
+# with the decode-only rate of the same clips (the ceiling for this stage). Run it on one core:
+#   taskset -c 0 <build>/tests/bench/bench_capture
+find_package(OpenCV 4 REQUIRED COMPONENTS core videoio)
+add_executable(bench_capture capture_bench.cpp)
+target_link_libraries(bench_capture PRIVATE oris::capture ${OpenCV_LIBS} benchmark::benchmark oris_warnings)
+target_include_directories(bench_capture SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(bench_capture PRIVATE ORIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -1,0 +1,196 @@
+// A face that leaves the frame, bad inputs, and the command line's exit codes and outputs.
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "clips.h"
+#include "rig/track_io.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::capture {
+namespace {
+
+using test::data;
+namespace fs = std::filesystem;
+
+// Frames [kGoneFrom, kGoneTo) of the made clip show no face: the picture is shifted out.
+constexpr int kGoneFrom = 25, kGoneTo = 50;  // one second at 25 fps
+constexpr int kShiftPx = 340;                // the 360-pixel-wide frame moves off its face
+
+// Re-encodes swwp2s with the face moved out of the picture for a second (MJPEG AVI, lossless
+// enough that tracking the rest is unaffected).
+fs::path make_leaving_clip(const fs::path& dir) {
+    cv::VideoCapture in((data() / "swwp2s.mpg").string(), cv::CAP_FFMPEG);
+    const auto out_path = dir / "leaving.avi";
+    cv::VideoWriter out(out_path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
+                        cv::Size(360, 288));
+    if (!in.isOpened() || !out.isOpened()) throw std::runtime_error("cannot make the test clip");
+    cv::Mat f;
+    for (int i = 0; in.read(f); ++i) {
+        if (i >= kGoneFrom && i < kGoneTo) {
+            cv::Mat shifted(f.size(), f.type(), cv::Scalar(190, 160, 20));  // the backdrop's blue
+            f(cv::Rect(0, 0, f.cols - kShiftPx, f.rows)).copyTo(shifted(cv::Rect(kShiftPx, 0, f.cols - kShiftPx, f.rows)));
+            f = shifted;
+        }
+        out.write(f);
+    }
+    return out_path;
+}
+
+class WithModel : public ::testing::Test {
+protected:
+    void SetUp() override {
+        if (!test::have_model()) GTEST_SKIP() << "dlib model not installed (libdlib-data)";
+    }
+};
+
+TEST_F(WithModel, FaceLeavesTheFrameAndComesBack) {
+    const auto dir = test::temp_dir("leaving");
+    const auto clip = make_leaving_clip(dir);
+    CaptureStats stats;
+    const auto t = capture_video(clip, {}, &stats);
+    ASSERT_EQ(t.frames.size(), 75u);
+    for (const auto& f : t.frames) {
+        if (f.index >= kGoneFrom && f.index < kGoneTo) {
+            EXPECT_FALSE(f.valid) << "frame " << f.index << " has no face";
+            EXPECT_EQ(f.confidence, 0.0);
+            EXPECT_FALSE(f.mm[LipDim::Width]) << "no guesses in invalid frames";
+        } else {
+            EXPECT_TRUE(f.valid) << "frame " << f.index << " (tracking must recover)";
+        }
+    }
+    EXPECT_GE(stats.lost, 1);
+    // Written and read back: invalid frames are kept, not dropped.
+    write_lip_track(dir / "track.json", t);
+    const auto back = read_lip_track(dir / "track.json");
+    ASSERT_EQ(back.frames.size(), 75u);
+    EXPECT_FALSE(back.frames[30].valid);
+}
+
+TEST(CaptureErrors, MissingAndUnreadableInputs) {
+    const auto dir = test::temp_dir("errors");
+    CaptureOptions no_model;
+    no_model.model = dir / "no_such_model.dat";
+    try {
+        capture_video(data() / "swwp2s.mpg", no_model);
+        FAIL() << "expected IoError";
+    } catch (const IoError& e) {
+        EXPECT_NE(std::string(e.what()).find("no_such_model.dat"), std::string::npos) << e.what();
+    }
+    std::ofstream(dir / "fake_model.dat") << "not a model";
+    no_model.model = dir / "fake_model.dat";
+    EXPECT_THROW(capture_video(data() / "swwp2s.mpg", no_model), IoError);
+
+    if (!test::have_model()) GTEST_SKIP() << "dlib model not installed";
+    EXPECT_THROW(capture_video(dir / "missing.mpg", {}), IoError);
+    std::ofstream(dir / "text.mpg") << "this is not a video\n";
+    EXPECT_THROW(capture_video(dir / "text.mpg", {}), IoError);
+}
+
+TEST_F(WithModel, TruncatedFileIsAnError) {
+    const auto dir = test::temp_dir("truncated");
+    // A complete MP4 first (its index states 75 frames), then the same cut short.
+    cv::VideoCapture in((data() / "swwp2s.mpg").string(), cv::CAP_FFMPEG);
+    {
+        cv::VideoWriter out((dir / "whole.avi").string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'),
+                            25.0, cv::Size(360, 288));
+        ASSERT_TRUE(out.isOpened());
+        cv::Mat f;
+        while (in.read(f)) out.write(f);
+    }
+    EXPECT_EQ(capture_video(dir / "whole.avi", {}).frames.size(), 75u);
+    const auto size = fs::file_size(dir / "whole.avi");
+    fs::copy_file(dir / "whole.avi", dir / "cut.avi");
+    fs::resize_file(dir / "cut.avi", size / 2);
+    EXPECT_THROW(capture_video(dir / "cut.avi", {}), IoError);
+}
+
+TEST_F(WithModel, ImageWithoutFace) {
+    const auto dir = test::temp_dir("noface");
+    cv::Mat img(288, 360, CV_8UC3);
+    cv::randu(img, 0, 255);
+    cv::GaussianBlur(img, img, cv::Size(9, 9), 3);
+    ASSERT_TRUE(cv::imwrite((dir / "noface.png").string(), img));
+    try {
+        capture_video(dir / "noface.png", {});
+        FAIL() << "expected InvalidInput";
+    } catch (const InvalidInput& e) {
+        EXPECT_NE(std::string(e.what()).find("no face"), std::string::npos) << e.what();
+    }
+}
+
+// ---- the command line ----
+
+TEST_F(WithModel, CommandLineWritesJsonTsvTargetsAndOverlay) {
+    const auto dir = test::temp_dir("cli");
+    const auto clip = data() / "swwp2s.mpg";
+    auto r = test::run_oris("capture " + clip.string() + " -o " + (dir / "t.tsv").string() + " --transcript " +
+                                (data() / "swwp2s.align").string() + " --targets " + (dir / "targets.json").string() +
+                                " --overlay " + (dir / "o.mp4").string() + " --json -q",
+                            dir);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto summary = nlohmann::json::parse(r.out);
+    EXPECT_EQ(summary["ok"], true);
+    EXPECT_EQ(summary["frames"], 75);
+    EXPECT_TRUE(summary["segments"].is_array());
+    EXPECT_TRUE(r.err.empty()) << "--quiet: " << r.err;
+    std::ifstream tsv(dir / "t.tsv");
+    std::string header;
+    std::getline(tsv, header);
+    EXPECT_EQ(header.rfind("time_s\tvalid", 0), 0u) << header;
+    int rows = 0;
+    for (std::string line; std::getline(tsv, line);) ++rows;
+    EXPECT_EQ(rows, 75);
+    const auto targets = nlohmann::json::parse(std::ifstream(dir / "targets.json"));
+    EXPECT_EQ(targets["format"], "oris-viseme-targets");
+    EXPECT_TRUE(targets["targets"].contains("p"));
+    EXPECT_TRUE(targets["targets"]["p"]["mm"]["protrusion"].is_null());
+    cv::VideoCapture overlay((dir / "o.mp4").string(), cv::CAP_FFMPEG);
+    ASSERT_TRUE(overlay.isOpened());
+    int n = 0;
+    for (cv::Mat f; overlay.read(f);) ++n;
+    EXPECT_EQ(n, 75);
+    EXPECT_FALSE(fs::exists(dir / "o.tmp.mp4"));
+}
+
+TEST(CaptureCommandLine, ErrorsExitOneAndLeaveNoOutput) {
+    const auto dir = test::temp_dir("cli_errors");
+    const auto out = dir / "t.json";
+    auto r = test::run_oris("capture " + (dir / "missing.mpg").string() + " -o " + out.string(), dir);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("missing.mpg"), std::string::npos) << r.err;
+    r = test::run_oris("capture " + (data() / "swwp2s.mpg").string() + " -o " + out.string() + " --model " +
+                           (dir / "none.dat").string(),
+                       dir);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("none.dat"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+    r = test::run_oris("capture " + (data() / "swwp2s.mpg").string() + " -o " + (dir / "t.txt").string(), dir);
+    EXPECT_EQ(r.exit_code, 1) << "bad output extension";
+    r = test::run_oris("capture --no-such-option", dir);
+    EXPECT_EQ(r.exit_code, 2);
+    r = test::run_oris("capture --help", dir);
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_NE(r.out.find("--lip-colour"), std::string::npos);
+    for (const auto& e : fs::directory_iterator(dir))
+        EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << "left behind: " << e.path();
+}
+
+TEST_F(WithModel, CommandLineNoFaceExitsOne) {
+    const auto dir = test::temp_dir("cli_noface");
+    cv::Mat img(288, 360, CV_8UC3, cv::Scalar(120, 130, 140));
+    ASSERT_TRUE(cv::imwrite((dir / "blank.png").string(), img));
+    const auto r = test::run_oris("capture " + (dir / "blank.png").string() + " -o " + (dir / "t.json").string(), dir);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_NE(r.err.find("no face"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "t.json"));
+}
+
+}  // namespace
+}  // namespace oris::capture

@@ -1,0 +1,132 @@
+// The bundled GRID clips: validity, plausible mouth width, and speech landmarks in swwp2s.
+
+#include <algorithm>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "capture/key_postures.h"
+#include "capture/transcript.h"
+#include "clips.h"
+
+namespace oris::capture {
+namespace {
+
+using test::data;
+
+constexpr double kMinValidFraction = 0.98;  // the budget
+// Plausible adult mouth width (cheilion to cheilion) while speaking: Farkas' adult ch-ch is
+// about 50 mm (+-4); speech spreads and rounds it by up to ~25 %.
+constexpr double kMinWidthMm = 35.0, kMaxWidthMm = 70.0;
+
+const LipTrack& grid_track(const std::string& clip) {
+    static std::map<std::string, LipTrack> cache;
+    static std::unique_ptr<Capturer> capturer;
+    if (!capturer) capturer = std::make_unique<Capturer>(CaptureOptions{});
+    auto it = cache.find(clip);
+    if (it == cache.end()) it = cache.emplace(clip, capturer->capture(data() / (clip + ".mpg"))).first;
+    return it->second;
+}
+
+class GridClip : public ::testing::TestWithParam<std::string> {
+protected:
+    void SetUp() override {
+        if (!test::have_model()) GTEST_SKIP() << "dlib model not installed (libdlib-data)";
+    }
+};
+
+TEST_P(GridClip, MostFramesValidAndWidthPlausible) {
+    const auto& t = grid_track(GetParam());
+    ASSERT_EQ(t.frames.size(), 75u);
+    const auto valid = std::count_if(t.frames.begin(), t.frames.end(), [](const LipFrame& f) { return f.valid; });
+    EXPECT_GE(static_cast<double>(valid) / static_cast<double>(t.frames.size()), kMinValidFraction);
+    double lo = 1e9, hi = -1e9;
+    for (const auto& f : t.frames) {
+        if (!f.valid) continue;
+        ASSERT_TRUE(f.mm[LipDim::Width]);
+        ASSERT_TRUE(std::isfinite(*f.mm[LipDim::Width]));
+        EXPECT_FALSE(f.mm[LipDim::Protrusion]) << "frontal video: protrusion must be unobserved";
+        ASSERT_TRUE(f.head_pose);
+        lo = std::min(lo, *f.mm[LipDim::Width]);
+        hi = std::max(hi, *f.mm[LipDim::Width]);
+    }
+    std::cout << "[ width    ] " << GetParam() << ": " << lo << " - " << hi << " mm, " << valid << "/75 valid, "
+              << t.mm_per_px << " mm/px\n";
+    RecordProperty("width_min_mm", std::to_string(lo));
+    RecordProperty("width_max_mm", std::to_string(hi));
+    EXPECT_GE(lo, kMinWidthMm);
+    EXPECT_LE(hi, kMaxWidthMm);
+    EXPECT_GT(hi - lo, 2.0) << "the mouth moves while speaking";
+}
+
+INSTANTIATE_TEST_SUITE_P(Bundled, GridClip, ::testing::ValuesIn(test::grid_clips()));
+
+// Openness of swwp2s ("set white with p two soon") against its word timings.
+class Swwp2s : public GridClip {};
+
+double openness(const LipTrack& t, int i) { return *t.frames[static_cast<std::size_t>(i)].mm[LipDim::Openness]; }
+
+bool local_minimum_inside(const LipTrack& t, double start_s, double end_s) {
+    for (int i = 1; i + 1 < static_cast<int>(t.frames.size()); ++i) {
+        const double ts = t.frames[static_cast<std::size_t>(i)].time_s;
+        if (ts < start_s || ts >= end_s) continue;
+        if (openness(t, i) <= openness(t, i - 1) && openness(t, i) <= openness(t, i + 1)) return true;
+    }
+    return false;
+}
+
+TEST_F(Swwp2s, OpennessMinimaInBilabialAndRounding) {
+    const auto& t = grid_track("swwp2s");
+    const auto phones = expand_to_phones(read_transcript(data() / "swwp2s.align"),
+                                         PronouncingDictionary::load(kDefaultDictionaryPath));
+    auto phone = [&](const std::string& label, int nth) {
+        for (const auto& p : phones)
+            if (p.label == label && nth-- == 0) return p;
+        throw std::logic_error("no phone " + label);
+    };
+    // "p" is the word p = /p iy/: the closure is inside the word.
+    EXPECT_TRUE(local_minimum_inside(t, 1.22, 1.44)) << "closure of the word 'p'";
+    // The /w/ of "white" (the first w) and of "with" (the second).
+    const auto w1 = phone("w", 0), w2 = phone("w", 1);
+    EXPECT_TRUE(local_minimum_inside(t, w1.start_s, w1.end_s)) << "rounding of white's /w/";
+    EXPECT_TRUE(local_minimum_inside(t, w2.start_s, w2.end_s)) << "rounding of with's /w/";
+    // The deepest closure of the speech is the bilabial.
+    int deepest = -1;
+    for (int i = 0; i < 75; ++i) {
+        const double ts = t.frames[static_cast<std::size_t>(i)].time_s;
+        if (ts >= 0.49 && ts < 2.21 && (deepest < 0 || openness(t, i) < openness(t, deepest))) deepest = i;
+    }
+    const double td = t.frames[static_cast<std::size_t>(deepest)].time_s;
+    EXPECT_TRUE(td >= 1.22 && td < 1.44) << "deepest closure at " << td << " s";
+}
+
+TEST_F(Swwp2s, OpennessLargestInOpenVowels) {
+    const auto& t = grid_track("swwp2s");
+    const auto phones = expand_to_phones(read_transcript(data() / "swwp2s.align"),
+                                         PronouncingDictionary::load(kDefaultDictionaryPath));
+    int widest = -1;
+    for (int i = 0; i < 75; ++i) {
+        const double ts = t.frames[static_cast<std::size_t>(i)].time_s;
+        if (ts >= 0.49 && ts < 2.21 && (widest < 0 || openness(t, i) > openness(t, widest))) widest = i;
+    }
+    const double tw = t.frames[static_cast<std::size_t>(widest)].time_s;
+    std::string at;
+    for (const auto& p : phones)
+        if (tw >= p.start_s && tw < p.end_s) at = p.label;
+    EXPECT_EQ(key_rule(at), KeyRule::MaxOpenness) << "most open frame at " << tw << " s is in /" << at << "/";
+    // Key postures: every open vowel is more open than every bilabial and /w/.
+    const auto keys = key_postures(t, phones);
+    double open_min = 1e9, closed_max = -1e9;
+    for (const auto& k : keys) {
+        ASSERT_TRUE(k.frame);
+        const double o = openness(t, *k.frame);
+        if (key_rule(k.segment.label) == KeyRule::MaxOpenness) open_min = std::min(open_min, o);
+        if (k.segment.label == "p" || k.segment.label == "w") closed_max = std::max(closed_max, o);
+    }
+    EXPECT_GT(open_min, closed_max);
+}
+
+}  // namespace
+}  // namespace oris::capture

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <sstream>
 #include <vector>
@@ -350,11 +351,37 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     track.face_scale_px = s_ref;
 
     // ---- head frame and neutral ----
+    // The neutral frames: the first valid ones, or the run of valid frames whose inner lips are
+    // least open (raw image gap |P66 - P62| over the face scale).
+    std::vector<std::size_t> neutral_idx;
+    {
+        std::vector<std::size_t> valid_idx;
+        for (std::size_t i = 0; i < raw.size(); ++i)
+            if (raw[i].valid) valid_idx.push_back(i);
+        const std::size_t n = std::min(valid_idx.size(), static_cast<std::size_t>(options.neutral_frames));
+        std::size_t start = 0;
+        if (options.neutral_closed && n > 0) {
+            auto gap = [&](std::size_t i) {
+                const auto& q = raw[i].points;
+                return glm::length(q[66] - q[62]);
+            };
+            double best = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k + n <= valid_idx.size(); ++k) {
+                double sum = 0;
+                for (std::size_t j = 0; j < n; ++j) sum += gap(valid_idx[k + j]);
+                if (sum < best) {
+                    best = sum;
+                    start = k;
+                }
+            }
+        }
+        for (std::size_t j = 0; j < n; ++j) neutral_idx.push_back(valid_idx[start + j]);
+    }
     double pitch0 = 0;
     {
         std::vector<double> p;
-        for (const auto& r : raw)
-            if (r.valid && r.pose && static_cast<int>(p.size()) < options.neutral_frames) p.push_back(r.pose->pitch_deg);
+        for (std::size_t i : neutral_idx)
+            if (raw[i].pose) p.push_back(raw[i].pose->pitch_deg);
         if (!p.empty()) pitch0 = std::accumulate(p.begin(), p.end(), 0.0) / static_cast<double>(p.size());
     }
     auto head_points = [&](const RawFrame& r) {
@@ -372,14 +399,11 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     };
     Points68 neutral{};
     {
-        int n = 0;
-        for (const auto& r : raw) {
-            if (!r.valid || n >= options.neutral_frames) continue;
-            const auto h = head_points(r);
+        for (std::size_t f : neutral_idx) {
+            const auto h = head_points(raw[f]);
             for (std::size_t i = 0; i < 68; ++i) neutral[i] += h[i];
-            ++n;
         }
-        for (auto& q : neutral) q /= static_cast<double>(n);
+        for (auto& q : neutral) q /= static_cast<double>(neutral_idx.size());
     }
     const LipDimensions neutral_px = lip_dimensions(neutral, neutral);
 
@@ -389,8 +413,8 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     int facing = 1;
     if (side) {
         int n = 0;
-        for (std::size_t i = 0; i < raw.size() && n < options.neutral_frames; ++i)
-            if (raw[i].valid && side_lips[i]) {
+        for (std::size_t i : neutral_idx)
+            if (side_lips[i]) {
                 upper0 += side_lips[i]->upper_front_px;
                 lower0 += side_lips[i]->lower_front_px;
                 facing = side_lips[i]->facing;

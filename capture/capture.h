@@ -54,7 +54,11 @@ struct CaptureOptions {
     double smooth_beta = 20.0;        //!< cut-off rise, Hz per face scale per second of speed
     int redetect_every = 25;          //!< confirm with the detector every N frames (>= 1)
     double min_appearance = 0.55;     //!< patch correlation below this: face lost (0..1)
-    int neutral_frames = 5;           //!< valid frames at the start averaged as neutral (>= 1)
+    int neutral_frames = 5;           //!< valid frames averaged as neutral (>= 1)
+    //! Which frames are neutral: false = the first valid ones (the clip starts at rest); true =
+    //! the run of consecutive valid frames whose lips are least open (a clip that starts
+    //! mid-breath, as GRID clips often do, but closes its lips at rest somewhere).
+    bool neutral_closed = false;
     //! Painted-lip mode: lips by chroma key in this colour (front and profile).
     std::optional<LipColour> lip_colour;
     double colour_tolerance_deg = 20.0;  //!< hue difference accepted as lip paint, degrees (0, 90]

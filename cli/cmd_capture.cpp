@@ -45,6 +45,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         double mm_per_px = 0, profile_mm_per_px = 0, eye_mm = capture::kDefaultEyeCornerDistanceMm;
         double colour_tolerance = 20.0, smooth_cutoff = 0, smooth_beta = -1;
         int redetect_every = 25, neutral_frames = 5;
+        bool neutral_closed = false;
         bool no_smooth = false, quiet = false;
     };
     auto o = std::make_shared<Opts>();
@@ -70,6 +71,8 @@ void add_capture_command(CLI::App& app, Report& report) {
     cmd->add_option("--targets", o->targets, "write per-phone key postures (targets.json; needs --transcript)");
     cmd->add_option("--redetect-every", o->redetect_every, "confirm the tracked face with the detector every N frames")
         ->capture_default_str()->check(CLI::Range(1, 100000));
+    cmd->add_flag("--neutral-closed", o->neutral_closed,
+                  "take as neutral the run of frames with the lips least open (default: the first frames)");
     cmd->add_option("--neutral-frames", o->neutral_frames, "first N valid frames averaged as the neutral posture")
         ->capture_default_str()->check(CLI::Range(1, 100000));
     cmd->add_option("--smooth-cutoff", o->smooth_cutoff, "One Euro filter: cut-off when still, Hz (default 4)")
@@ -99,6 +102,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         if (o->smooth_beta >= 0) opt.smooth_beta = o->smooth_beta;
         opt.redetect_every = o->redetect_every;
         opt.neutral_frames = o->neutral_frames;
+        opt.neutral_closed = o->neutral_closed;
         opt.colour_tolerance_deg = o->colour_tolerance;
         if (!o->lip_colour.empty()) opt.lip_colour = capture::parse_lip_colour(o->lip_colour);
         if (!o->profile.empty()) opt.profile = o->profile;

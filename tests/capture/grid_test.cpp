@@ -130,3 +130,34 @@ TEST_F(Swwp2s, OpennessLargestInOpenVowels) {
 
 }  // namespace
 }  // namespace oris::capture
+
+namespace oris::capture {
+namespace {
+
+// swwp2s starts with the lips apart (a breath before "set") and ends closed. --neutral-closed
+// takes the least open run of frames as neutral, so relative dimensions are measured from a
+// closed rest mouth: the neutral openness is the smallest of the clip's and the closing frames
+// normalise to about zero.
+TEST(NeutralClosed, TakesTheLeastOpenFramesAsNeutral) {
+    if (!test::have_model()) GTEST_SKIP() << "dlib model not installed (libdlib-data)";
+    CaptureOptions first, closed;
+    closed.neutral_closed = true;
+    const auto a = Capturer(first).capture(test::data() / "swwp2s.mpg");
+    const auto b = Capturer(closed).capture(test::data() / "swwp2s.mpg");
+    const double n_first = *a.neutral_mm[LipDim::Openness], n_closed = *b.neutral_mm[LipDim::Openness];
+    EXPECT_LT(n_closed, n_first);
+    double min_open = 1e9;
+    for (const auto& f : b.frames)
+        if (f.valid) min_open = std::min(min_open, *f.mm[LipDim::Openness]);
+    // The neutral is an average of 5 frames, so it is near, not at, the clip's minimum.
+    EXPECT_LT(n_closed, min_open + 1.0);
+    // Absolute dimensions do not depend on the choice of neutral.
+    ASSERT_EQ(a.frames.size(), b.frames.size());
+    for (std::size_t i = 0; i < a.frames.size(); ++i)
+        if (a.frames[i].valid && b.frames[i].valid) {
+            ASSERT_NEAR(*a.frames[i].mm[LipDim::Width], *b.frames[i].mm[LipDim::Width], 0.5) << i;
+        }
+}
+
+}  // namespace
+}  // namespace oris::capture

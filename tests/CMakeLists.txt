@@ -29,6 +29,7 @@ endforeach()
 # The command line, end to end: exit codes, --json, error messages, outputs.
 add_executable(cli_test cli/cli_test.cpp)
 target_link_libraries(cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)
+target_include_directories(cli_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cli_test PRIVATE ORIS_BINARY="$<TARGET_FILE:oris>" ORIS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples")
 add_dependencies(cli_test oris)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)

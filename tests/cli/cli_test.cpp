@@ -8,40 +8,21 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sys/wait.h>
+
+#include "support/run_oris.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
+using test::Run;
 
 fs::path work() {
-    static const fs::path p = [] {
-        auto d = fs::temp_directory_path() / ("oris_cli_test_" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path p = test::scratch_dir("oris_cli_test");
     return p;
 }
 
-Run oris(const std::string& args) {
-    const fs::path err = work() / "stderr.txt";
-    const std::string cmd = std::string(ORIS_BINARY) + " " + args + " 2>" + err.string();
-    Run r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    return r;
-}
+Run oris(const std::string& args) { return test::run_oris(args, work()); }
 
 const std::string kSamples = ORIS_SAMPLES_DIR;
 const std::string kMpMesh = kSamples + "/mediapipe/canonical_face_model_open_mouth.obj";

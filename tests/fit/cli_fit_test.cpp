@@ -12,6 +12,7 @@
 
 #include "fit/activation_track_io.h"
 #include "fit_support.h"
+#include "support/run_oris.h"
 #include "rig/track_io.h"
 #include "synthetic_track.h"
 
@@ -20,35 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-    int code = -1;
-    std::string out, err;
+struct Run : test::Run {
     nlohmann::json json() const { return nlohmann::json::parse(out); }
 };
 
 fs::path work() {
-    static const fs::path p = [] {
-        auto d = fs::temp_directory_path() / ("oris_fit_cli_test_" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path p = test::scratch_dir("oris_fit_cli_test");
     return p;
 }
 
-Run oris(const std::string& args) {
-    const fs::path err = work() / "stderr.txt";
-    const std::string cmd = std::string(ORIS_BINARY) + " " + args + " 2>" + err.string();
-    Run r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    return r;
-}
+Run oris(const std::string& args) { return Run{test::run_oris(args, work())}; }
 
 const std::string kSamples = ORIS_SAMPLES_DIR;
 std::string data(const std::string& name) {

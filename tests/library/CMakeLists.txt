@@ -14,5 +14,6 @@ gtest_discover_tests(library_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS library
 add_executable(library_cli_test cli_test.cpp)
 target_link_libraries(library_cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)
 target_compile_definitions(library_cli_test PRIVATE ORIS_BINARY="$<TARGET_FILE:oris>" ${ORIS_TEST_DEFS})
+target_include_directories(library_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 add_dependencies(library_cli_test oris)
 gtest_discover_tests(library_cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS library)

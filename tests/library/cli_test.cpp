@@ -13,39 +13,20 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "support/run_oris.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
-    int code = -1;
-    std::string out, err;
-};
+using oris::test::Run;
 
 fs::path work() {
-    static const fs::path p = [] {
-        auto d =
-            fs::temp_directory_path() / ("oris_library_cli_test_" + std::to_string(::getpid()));
-        fs::create_directories(d);
-        return d;
-    }();
+    static const fs::path p = oris::test::scratch_dir("oris_library_cli_test");
     return p;
 }
 
-Run sh(const std::string& cmd_line) {
-    const fs::path err = work() / "stderr.txt";
-    const std::string cmd = cmd_line + " 2>" + err.string();
-    Run r;
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::array<char, 4096> buf{};
-    std::size_t n;
-    while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-    const int status = pclose(pipe);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    std::ifstream e(err);
-    r.err.assign(std::istreambuf_iterator<char>(e), {});
-    return r;
-}
+Run sh(const std::string& cmd_line) { return oris::test::run_shell(cmd_line, work()); }
 
 Run oris(const std::string& args) { return sh(std::string(ORIS_BINARY) + " " + args); }
 

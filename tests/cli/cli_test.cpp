@@ -15,14 +15,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using test::Run;
+using oris::test::Run;
 
 fs::path work() {
-    static const fs::path p = test::scratch_dir("oris_cli_test");
+    static const fs::path p = oris::test::scratch_dir("oris_cli_test");
     return p;
 }
 
-Run oris(const std::string& args) { return test::run_oris(args, work()); }
+Run oris(const std::string& args) { return oris::test::run_oris(args, work()); }
 
 const std::string kSamples = ORIS_SAMPLES_DIR;
 const std::string kMpMesh = kSamples + "/mediapipe/canonical_face_model_open_mouth.obj";

@@ -21,16 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run : test::Run {
+struct Run : oris::test::Run {
     nlohmann::json json() const { return nlohmann::json::parse(out); }
 };
 
 fs::path work() {
-    static const fs::path p = test::scratch_dir("oris_fit_cli_test");
+    static const fs::path p = oris::test::scratch_dir("oris_fit_cli_test");
     return p;
 }
 
-Run oris(const std::string& args) { return Run{test::run_oris(args, work())}; }
+Run oris(const std::string& args) { return Run{oris::test::run_oris(args, work())}; }
 
 const std::string kSamples = ORIS_SAMPLES_DIR;
 std::string data(const std::string& name) {

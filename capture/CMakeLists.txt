@@ -36,3 +36,24 @@ endif()
 
 set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_capture.cpp)
 set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS oris::capture)
+
+# Speech front ends (oris say / align / sync): text-to-speech with libespeak-ng lives in the
+# front end (cli/speech_synth.*); forced alignment with pocketsphinx is capture/align.*.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ORIS_ESPEAK REQUIRED IMPORTED_TARGET GLOBAL espeak-ng)
+set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES
+  ${PROJECT_SOURCE_DIR}/cli/cmd_speech.cpp
+  ${PROJECT_SOURCE_DIR}/cli/speech_synth.cpp)
+set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS PkgConfig::ORIS_ESPEAK)
+# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist (the headers are in
+# the multiarch folder): keep the include folders that exist, as SYSTEM.
+pkg_check_modules(ORIS_POCKETSPHINX REQUIRED pocketsphinx sphinxbase)
+set(_ps_inc "")
+foreach(_d IN LISTS ORIS_POCKETSPHINX_INCLUDE_DIRS)
+  if(EXISTS "${_d}")
+    list(APPEND _ps_inc "${_d}")
+  endif()
+endforeach()
+target_sources(oris_capture PRIVATE align.cpp)
+target_include_directories(oris_capture SYSTEM PRIVATE ${_ps_inc})
+target_link_libraries(oris_capture PRIVATE ${ORIS_POCKETSPHINX_LINK_LIBRARIES})

@@ -6,3 +6,6 @@ add_executable(bench_capture capture_bench.cpp)
 target_link_libraries(bench_capture PRIVATE oris::capture ${OpenCV_LIBS} benchmark::benchmark oris_warnings)
 target_include_directories(bench_capture SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(bench_capture PRIVATE ORIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# forced-alignment speed (oris align): tests/bench/speech.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/speech.cmake)

@@ -7,7 +7,8 @@ add_executable(capture_test
   transcript_test.cpp
   grid_test.cpp
   errors_test.cpp
-  painted_test.cpp)
+  painted_test.cpp
+  align_test.cpp)
 target_link_libraries(capture_test PRIVATE oris::capture oris::trackio oris::rig oris::render ${OpenCV_LIBS}
                       nlohmann_json::nlohmann_json GTest::gtest_main oris_warnings)
 target_include_directories(capture_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

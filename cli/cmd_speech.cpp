@@ -1,0 +1,326 @@
+// oris say: text -> libespeak-ng speech with its own phoneme events -> viseme-library animation
+// -> MP4 with the synthesised audio. oris align: recorded speech + text -> phone timings
+// (pocketsphinx, capture/align.h). oris sync: align, then animate with that audio.
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "capture/align.h"
+#include "cli/common.h"
+#include "cli/registry.h"
+#include "cli/speech_synth.h"
+#include "cli/video_encoder.h"
+#include "library/animate.h"
+#include "library/starter.h"
+#include "library/transcript.h"
+#include "library/viseme_library.h"
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/errors.h"
+
+namespace oris::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct AnimateArgs {
+    std::string library, rig, emotion, view = "front";
+    double fps = 30;
+    int width = 640, height = 480;
+};
+
+void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
+    cmd->add_option("--library", a.library, "viseme library (default: the rig's starter library)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--rig", a.rig, "rig file (default: samples/makehuman/rig.json)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--emotion", a.emotion, "constant emotion, e.g. happiness:0.6");
+    cmd->add_option("--fps", a.fps, "frames per second")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 240.0));
+    cmd->add_option("--view", a.view, "front, profile or three-quarter")->capture_default_str();
+    cmd->add_option("--width", a.width, "video width")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 4096));
+    cmd->add_option("--height", a.height, "video height")
+        ->capture_default_str()
+        ->check(CLI::Range(16, 4096));
+}
+
+// Animates `timeline` with the library and writes the MP4 (audio muxed) through a temporary file.
+// Returns the number of frames.
+std::size_t animate_to_mp4(const library::PhonemeTimeline& timeline,
+                           const AnimateArgs& a,
+                           const fs::path& audio,
+                           const fs::path& out) {
+    const auto view = render::parse_view(a.view);
+    const library::EmotionTrack mood =
+        a.emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(a.emotion);
+    const fs::path rig_path =
+        a.rig.empty() ? samples_dir() / "makehuman" / "rig.json" : fs::path(a.rig);
+    const auto face = rig::load_rigged_face(rig_path);
+    const rig::Deformer deformer(face.rig, face.mesh);
+    const auto lib = a.library.empty() ? library::starter_library(deformer)
+                                       : library::read_library(a.library);
+    library::AnimateOptions ao;
+    ao.fps = a.fps;
+    ao.limits = library::rig_limits(face.rig);
+    const auto frames = library::animate(timeline, lib, mood, ao);
+
+    fs::path tmp = out;
+    tmp.replace_extension(".tmp" + out.extension().string());
+    try {
+        render::Renderer renderer(a.width, a.height);
+        VideoEncoder video(tmp, a.width, a.height, a.fps, audio);
+        std::vector<glm::dvec3> posed;
+        for (const auto& f : frames) {
+            deformer.pose(f.contractions, posed);
+            video.add(render_face(renderer, face, posed, view, false));
+        }
+        video.finish();
+    } catch (...) {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        throw;
+    }
+    std::error_code ec;
+    fs::rename(tmp, out, ec);
+    if (ec) throw IoError(out.string() + ": cannot rename temporary file: " + ec.message());
+    return frames.size();
+}
+
+std::string num(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+
+// An alignment as a PhonemeTimeline (DECtalk codes) covering the whole audio.
+library::PhonemeTimeline alignment_timeline(const capture::Alignment& a) {
+    library::PhonemeTimeline t;
+    double prev = 0;
+    for (const auto& p : a.phones) {
+        if (p.start_s > prev) t.phones.push_back({prev, p.start_s, 0, "sil"});
+        const double start = std::max(prev, p.start_s);
+        if (p.end_s <= start) continue;
+        const auto code = library::map_phone(p.label, library::PhoneSet::Arpabet);
+        t.phones.push_back({start, p.end_s, code.value_or(0), p.label});
+        prev = p.end_s;
+    }
+    if (a.audio_s > prev) t.phones.push_back({prev, a.audio_s, 0, "sil"});
+    return t;
+}
+
+// Writes ARPAbet phone timings: .lab in HTK 100 ns units, anything else (.tsv) in seconds.
+void write_alignment(const fs::path& path, const capture::Alignment& a) {
+    const bool lab = path.extension() == ".lab";
+    if (!lab && path.extension() != ".tsv")
+        throw InvalidInput(path.string() + ": expected a .lab (HTK) or .tsv transcript name");
+    write_file_atomically(path, [&](std::ostream& out) {
+        if (!lab) out << "# start_s end_s phone (ARPAbet)\n";
+        for (const auto& p : a.phones) {
+            if (lab)
+                out << std::llround(p.start_s * 1e7) << ' ' << std::llround(p.end_s * 1e7) << ' '
+                    << p.label << '\n';
+            else
+                out << num(p.start_s) << '\t' << num(p.end_s) << '\t' << p.label << '\n';
+        }
+    });
+}
+
+nlohmann::ordered_json alignment_json(const capture::Alignment& a) {
+    nlohmann::ordered_json words = nlohmann::ordered_json::array(),
+                           phones = nlohmann::ordered_json::array();
+    for (const auto& w : a.words)
+        words.push_back({{"word", w.label}, {"start_s", w.start_s}, {"end_s", w.end_s}});
+    for (const auto& p : a.phones)
+        phones.push_back({{"phone", p.label}, {"start_s", p.start_s}, {"end_s", p.end_s}});
+    nlohmann::ordered_json j = {{"mode", a.recognised ? "phone-recognition" : "forced-alignment"},
+                                {"audio_s", a.audio_s},
+                                {"low_confidence", a.low_confidence}};
+    if (!a.recognised) j["short_phone_share"] = a.short_phone_share;
+    j["words"] = words;
+    j["phones"] = phones;
+    return j;
+}
+
+void alignment_lines(const capture::Alignment& a, Report& report) {
+    if (a.recognised)
+        report.lines.push_back("no --text: phone recognition (not forced alignment), " +
+                               std::to_string(a.phones.size()) + " phones");
+    else
+        report.lines.push_back(std::to_string(a.words.size()) + " words, " +
+                               std::to_string(a.phones.size()) + " phones aligned in " +
+                               num(a.audio_s) + " s (short-phone share " +
+                               num(a.short_phone_share) + ")");
+    if (a.low_confidence)
+        report.lines.push_back("warning: low-confidence alignment: the text may not match the "
+                               "audio");
+}
+
+}  // namespace
+
+void add_say_command(CLI::App& app, Report& report) {
+    auto* cmd = app.add_subcommand(
+        "say", "text-to-visual-speech: espeak-ng speech animated with a viseme library to MP4");
+    struct Opts {
+        std::string text, out, transcript_out, wav_out;
+        SpeechOptions speech;
+        AnimateArgs anim;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("text", o->text, "the text to say (UTF-8)")->required();
+    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC)");
+    cmd->add_option("--voice", o->speech.voice, "espeak-ng voice")->capture_default_str();
+    cmd->add_option("--rate", o->speech.rate_wpm, "speaking rate, words per minute")
+        ->capture_default_str();
+    cmd->add_option("--transcript-out",
+                    o->transcript_out,
+                    "write the phoneme timings: .lab (HTK, 100 ns) or .tsv (seconds)");
+    cmd->add_option("--wav-out", o->wav_out, "write the synthesised speech as a WAV");
+    add_animate_options(cmd, o->anim);
+    cmd->callback([o, &report] {
+        if (o->out.empty() && o->transcript_out.empty() && o->wav_out.empty())
+            throw InvalidInput("say: nothing to write: give -o, --transcript-out or --wav-out");
+        std::optional<library::TranscriptFormat> tformat;
+        if (!o->transcript_out.empty()) tformat = library::format_from_path(o->transcript_out);
+        if (!o->anim.emotion.empty()) library::parse_emotion(o->anim.emotion);  // check early
+        render::parse_view(o->anim.view);
+
+        const auto syn = synthesise(o->text, o->speech);
+        const auto timeline = synthesis_timeline(syn);
+        std::vector<std::string> written;
+        if (!o->wav_out.empty()) {
+            write_wav(o->wav_out, syn.samples, syn.sample_rate);
+            written.push_back(o->wav_out);
+        }
+        if (tformat) {
+            library::write_transcript(o->transcript_out, timeline, *tformat);
+            written.push_back(o->transcript_out);
+        }
+        std::size_t frames = 0;
+        if (!o->out.empty()) {
+            // the audio goes to the encoder as a WAV next to the output, removed afterwards
+            fs::path wav = o->out;
+            wav.replace_extension(".say.tmp.wav");
+            write_wav(wav, syn.samples, syn.sample_rate);
+            try {
+                frames = animate_to_mp4(timeline, o->anim, wav, o->out);
+            } catch (...) {
+                std::error_code ignored;
+                fs::remove(wav, ignored);
+                throw;
+            }
+            std::error_code ignored;
+            fs::remove(wav, ignored);
+            written.push_back(o->out);
+        }
+
+        nlohmann::ordered_json words = nlohmann::ordered_json::array();
+        for (const auto& w : syn.words) {
+            nlohmann::ordered_json ph = nlohmann::ordered_json::array();
+            for (auto i : w.phones)
+                ph.push_back({{"name", syn.phones[i].name}, {"start_s", syn.phones[i].start_s}});
+            words.push_back({{"word", w.text}, {"start_s", w.start_s}, {"phones", ph}});
+        }
+        nlohmann::ordered_json phones = nlohmann::ordered_json::array();
+        for (const auto& p : syn.phones)
+            phones.push_back({{"name", p.name}, {"start_s", p.start_s}});
+        report.summary = {{"command", "say"},
+                          {"voice", o->speech.voice},
+                          {"rate_wpm", o->speech.rate_wpm},
+                          {"sample_rate", syn.sample_rate},
+                          {"audio_s", syn.duration_s()},
+                          {"transcript_s", timeline.end_s()},
+                          {"timeline_phones", timeline.phones.size()},
+                          {"frames", frames},
+                          {"words", words},
+                          {"espeak_phones", phones},
+                          {"outputs", written}};
+        report.lines.push_back(std::to_string(syn.words.size()) + " words, " +
+                               std::to_string(syn.phones.size()) + " espeak phonemes, " +
+                               num(syn.duration_s()) + " s of speech");
+        for (const auto& w : written) report.lines.push_back("wrote " + w);
+    });
+}
+
+void add_align_command(CLI::App& app, Report& report) {
+    auto* cmd = app.add_subcommand(
+        "align", "phone timings of recorded speech: forced alignment to --text (pocketsphinx)");
+    struct Opts {
+        std::string audio, text, out, dictionary;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("audio", o->audio, "speech: WAV, MP3, MP4, ... (anything FFmpeg decodes)")
+        ->required();
+    cmd->add_option("--text", o->text, "what is said (without it: phone recognition)");
+    cmd->add_option("-o,--output", o->out, "transcript to write: .lab (HTK, 100 ns) or .tsv (s)");
+    cmd->add_option("--dictionary", o->dictionary, "CMU-format pronouncing dictionary")
+        ->check(CLI::ExistingFile);
+    cmd->callback([o, &report] {
+        if (!o->out.empty()) {
+            const auto ext = fs::path(o->out).extension();
+            if (ext != ".lab" && ext != ".tsv")
+                throw InvalidInput(o->out + ": expected a .lab (HTK) or .tsv transcript name");
+        }
+        capture::AlignOptions ao;
+        if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
+        std::optional<std::string> text;
+        if (!o->text.empty()) text = o->text;
+        const auto a = capture::align_audio(o->audio, text, ao);
+        if (!o->out.empty()) write_alignment(o->out, a);
+        report.summary = {{"command", "align"}, {"audio", o->audio}};
+        const auto aj = alignment_json(a);
+        for (const auto& [k, v] : aj.items()) report.summary[k] = v;
+        if (!o->out.empty()) report.summary["outputs"] = {o->out};
+        alignment_lines(a, report);
+        if (!o->out.empty()) report.lines.push_back("wrote " + o->out);
+    });
+}
+
+void add_sync_command(CLI::App& app, Report& report) {
+    auto* cmd = app.add_subcommand(
+        "sync", "align recorded speech to --text, then animate it to an MP4 with that audio");
+    struct Opts {
+        std::string audio, text, out, transcript_out, dictionary;
+        AnimateArgs anim;
+    };
+    auto o = std::make_shared<Opts>();
+    cmd->add_option("audio", o->audio, "speech: WAV, MP3, MP4, ... (anything FFmpeg decodes)")
+        ->required();
+    cmd->add_option("--text", o->text, "what is said")->required();
+    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC)")->required();
+    cmd->add_option("--transcript-out", o->transcript_out, "also write the alignment (.lab/.tsv)");
+    cmd->add_option("--dictionary", o->dictionary, "CMU-format pronouncing dictionary")
+        ->check(CLI::ExistingFile);
+    add_animate_options(cmd, o->anim);
+    cmd->callback([o, &report] {
+        if (!o->anim.emotion.empty()) library::parse_emotion(o->anim.emotion);  // check early
+        render::parse_view(o->anim.view);
+        capture::AlignOptions ao;
+        if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
+        const auto a = capture::align_audio(o->audio, o->text, ao);
+        std::vector<std::string> written;
+        if (!o->transcript_out.empty()) {
+            write_alignment(o->transcript_out, a);
+            written.push_back(o->transcript_out);
+        }
+        const auto timeline = alignment_timeline(a);
+        const auto frames = animate_to_mp4(timeline, o->anim, o->audio, o->out);
+        written.push_back(o->out);
+        report.summary = {{"command", "sync"}, {"audio", o->audio}, {"frames", frames}};
+        const auto aj = alignment_json(a);
+        for (const auto& [k, v] : aj.items()) report.summary[k] = v;
+        report.summary["outputs"] = written;
+        alignment_lines(a, report);
+        for (const auto& w : written) report.lines.push_back("wrote " + w);
+    });
+}
+
+namespace {
+const CommandRegistrar kSayRegistrar(70, add_say_command);
+const CommandRegistrar kAlignRegistrar(71, add_align_command);
+const CommandRegistrar kSyncRegistrar(72, add_sync_command);
+}  // namespace
+
+}  // namespace oris::cli

@@ -6,6 +6,7 @@
 #include "cli/common.h"
 #include "cli/plot.h"
 #include "cli/registry.h"
+#include "cli/library_posture.h"
 #include "library/animate.h"
 #include "library/lip_checks.h"
 #include "library/starter.h"
@@ -58,6 +59,13 @@ int check_library(const library::VisemeLibrary& lib,
     return failures;
 }
 
+void label_tile(render::Image& img, const std::string& text) {
+    const unsigned char white[3] = {250, 250, 250};
+    draw_text(img, 8, 8, text, white, 3);
+}
+
+}  // namespace
+
 //! A static posture (the paper's Figure 6): viseme `code` (or rest) blended with `mood` at one
 //! instant, with the animator's closure protection and clamps.
 Activations posture(const library::VisemeLibrary& lib,
@@ -84,13 +92,6 @@ int parse_viseme(const std::string& code) {
         throw InvalidInput("--viseme: '" + code + "' is not a DECtalk code (e.g. aa, m, uw, _)");
     return v;
 }
-
-void label_tile(render::Image& img, const std::string& text) {
-    const unsigned char white[3] = {250, 250, 250};
-    draw_text(img, 8, 8, text, white, 3);
-}
-
-}  // namespace
 
 void add_library_command(CLI::App& app, Report& report) {
     auto* lib_cmd = app.add_subcommand(

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "cli/common.h"
+#include "cli/library_posture.h"
 #include "cli/registry.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
@@ -31,13 +32,20 @@ std::string dims_text(const nlohmann::ordered_json& lips) {
 void add_pose_command(CLI::App& app, Report& report) {
     auto* cmd = app.add_subcommand("pose", "pose a rigged face and write a mesh (obj, ply, off, stl) or an image (png)");
     struct Opts {
-        std::string rig, set, out, view = "front";
+        std::string rig, set, out, view = "front", library, viseme, emotion;
         bool show_muscles = false;
         int width = 640, height = 480;
+        double speech_weight = 1.0;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--rig", o->rig, "rig file (from oris rig place)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("--set", o->set, "contractions, e.g. zygomatic_major_l=0.8,jaw=0.4");
+    cmd->add_option("--set", o->set, "contractions, e.g. zygomatic_major_l=0.8,jaw=0.4 (with --library: set on top)");
+    cmd->add_option("--library", o->library, "viseme library: pose a viseme and/or an emotion from it")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--viseme", o->viseme, "with --library: DECtalk code, e.g. ah (default: rest)");
+    cmd->add_option("--emotion", o->emotion, "with --library: emotion and weight, e.g. happiness:0.7");
+    cmd->add_option("--speech-weight", o->speech_weight, "with --library: viseme weight w_V")
+        ->capture_default_str()->check(CLI::Range(0.0, 1.0));
     cmd->add_option("-o,--output", o->out, "output .png, .obj, .ply, .off or .stl")->required();
     cmd->add_option("--view", o->view, "front, profile or three-quarter (images)")->capture_default_str();
     cmd->add_flag("--show-muscles", o->show_muscles, "draw each muscle from attachment to insertion (images)");
@@ -50,7 +58,19 @@ void add_pose_command(CLI::App& app, Report& report) {
             throw InvalidInput("-o: '" + o->out + "': expected a .png, .obj, .ply, .off or .stl file");
         const auto view = render::parse_view(o->view);  // checked before any work
         const auto face = rig::load_rigged_face(o->rig);
-        const Activations a = parse_set(o->set, face.rig);
+        Activations a;
+        if (!o->library.empty()) {
+            const int code = parse_viseme(o->viseme);
+            const auto mood = o->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(o->emotion);
+            a = posture(library::read_library(o->library), face.rig, code, mood, o->speech_weight);
+            const Activations extra = parse_set(o->set, face.rig);
+            for (int i = 0; i < kActuatorCount; ++i)
+                if (extra[i] != 0) a[i] = extra[i];
+        } else {
+            if (!o->viseme.empty() || !o->emotion.empty())
+                throw InvalidInput("--viseme and --emotion need --library");
+            a = parse_set(o->set, face.rig);
+        }
         const rig::Deformer deformer(face.rig, face.mesh);
         const auto posed = deformer.pose(a);
         if (image) {

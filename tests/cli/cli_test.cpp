@@ -103,6 +103,20 @@ TEST(Cli, PoseRendersImagesInEveryView) {
     }
 }
 
+TEST(Cli, PosesAVisemeWithAnEmotionFromALibrary) {
+    // The paper's Figure 6: oris pose --library L --viseme ah --emotion happiness:0.7.
+    const std::string lib = kSamples + "/mediapipe/starter_library.json";
+    const std::string png = (work() / "fig6.png").string();
+    const auto r = oris("pose --rig " + rig_path() + " --library " + lib + " --viseme ah --emotion happiness:0.7 -o " +
+                        png + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_GT(j["contractions"]["jaw"].get<double>(), 0.3);               // ah opens
+    EXPECT_GT(j["contractions"]["zygomatic_major_l"].get<double>(), 0.3);  // happiness smiles
+    EXPECT_TRUE(fs::exists(png));
+    EXPECT_EQ(oris("pose --rig " + rig_path() + " --viseme ah -o " + png).code, 1);  // needs --library
+}
+
 TEST(Cli, MeasurePrintsAllLipDimensions) {
     const auto r = oris("measure --rig " + rig_path() + " --set orbicularis_oris=1 --json");
     ASSERT_EQ(r.code, 0) << r.err;

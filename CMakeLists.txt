@@ -78,29 +78,13 @@ oris_add_module(render
 find_package(PNG REQUIRED)
 target_link_libraries(oris_render PRIVATE PNG::PNG)
 
-# ---- pipeline modules: each folder's CMakeLists.txt adds its library (oris_add_module), and
-# may add front-end sources and libraries to the oris program through the global properties
-# ORIS_CLI_SOURCES / ORIS_CLI_LIBS (cli/registry.h lets a cmd_*.cpp register itself).
-foreach(module capture fit library)
+# ---- the modules above the vocabulary, bottom up (README "Layout"): speech beside rig; capture,
+# fit, library, media above them; author and produce on top; the oris program last.
+foreach(module speech capture fit library media author produce cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
-
-# ---- command-line front end ------------------------------------------------------------------
-get_property(ORIS_CLI_MODULE_SOURCES GLOBAL PROPERTY ORIS_CLI_SOURCES)
-get_property(ORIS_CLI_MODULE_LIBS GLOBAL PROPERTY ORIS_CLI_LIBS)
-add_executable(oris
-  cli/main.cpp
-  cli/common.cpp
-  cli/cmd_rig.cpp
-  cli/cmd_pose.cpp
-  cli/cmd_demo.cpp
-  ${ORIS_CLI_MODULE_SOURCES})
-target_link_libraries(oris PRIVATE oris::rig oris::render ${ORIS_CLI_MODULE_LIBS}
-                      CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
-target_compile_options(oris PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
-target_compile_definitions(oris PRIVATE ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # ---- tests and benchmarks --------------------------------------------------------------------
 if(ORIS_BUILD_TESTS)

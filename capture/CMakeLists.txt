@@ -9,7 +9,6 @@ oris_add_module(capture
     capture.cpp
     lip_geometry.cpp
     one_euro.cpp
-    transcript.cpp
     key_postures.cpp
     detail/face_tracker.cpp
     detail/landmark_predictor.cpp
@@ -19,7 +18,7 @@ oris_add_module(capture
     detail/chroma.cpp
     detail/mpeg_ps.cpp
     detail/lip_refine.cpp
-  PUBLIC oris::trackio
+  PUBLIC oris::trackio oris::speech
   PRIVATE ${OpenCV_LIBS} dlib::dlib nlohmann_json::nlohmann_json)
 target_include_directories(oris_capture SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # dlib's headers are third-party too (its exported include dirs would otherwise be non-SYSTEM).
@@ -41,27 +40,3 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(detail/landmark_kernel_avx2.cpp detail/face_detector_avx2.cpp PROPERTIES
                               COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>;-ffp-contract=off")
 endif()
-
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_capture.cpp)
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS oris::capture)
-
-# Speech front ends (oris say / align / sync): text-to-speech with libespeak-ng lives in the
-# front end (cli/speech_synth.*); forced alignment with pocketsphinx is capture/align.*.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ORIS_ESPEAK REQUIRED IMPORTED_TARGET GLOBAL espeak-ng)
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES
-  ${PROJECT_SOURCE_DIR}/cli/cmd_speech.cpp
-  ${PROJECT_SOURCE_DIR}/cli/speech_synth.cpp)
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS PkgConfig::ORIS_ESPEAK)
-# Debian's pocketsphinx.pc names /usr/include/sphinxbase, which does not exist (the headers are in
-# the multiarch folder): keep the include folders that exist, as SYSTEM.
-pkg_check_modules(ORIS_POCKETSPHINX REQUIRED pocketsphinx sphinxbase)
-set(_ps_inc "")
-foreach(_d IN LISTS ORIS_POCKETSPHINX_INCLUDE_DIRS)
-  if(EXISTS "${_d}")
-    list(APPEND _ps_inc "${_d}")
-  endif()
-endforeach()
-target_sources(oris_capture PRIVATE align.cpp)
-target_include_directories(oris_capture SYSTEM PRIVATE ${_ps_inc})
-target_link_libraries(oris_capture PRIVATE ${ORIS_POCKETSPHINX_LINK_LIBRARIES})

@@ -28,7 +28,7 @@ KeyRule key_rule(const std::string& p) {
     return KeyRule::Middle;
 }
 
-std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<TimedLabel>& phones) {
+std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<speech::TimedLabel>& phones) {
     std::vector<KeyPosture> out;
     for (const auto& seg : phones) {
         if (seg.label == "sil") continue;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "capture/transcript.h"
+#include "speech/labels.h"
 #include "rig/vocab/lip_track.h"
 
 namespace oris::capture {
@@ -31,14 +31,14 @@ enum class KeyRule {
 KeyRule key_rule(const std::string& phone);
 
 struct KeyPosture {
-    TimedLabel segment;
+    speech::TimedLabel segment;
     std::optional<int> frame;  //!< index into the track's frames; empty when no valid frame lies in it
 };
 
 //! One key frame per non-silence segment: among the valid frames whose time lies in
 //! [start, end) (or the valid frame nearest the segment's middle when the segment is shorter
 //! than a frame), the one the segment's rule picks.
-std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<TimedLabel>& phones);
+std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<speech::TimedLabel>& phones);
 
 struct PhoneTarget {
     std::string phone;

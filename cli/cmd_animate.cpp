@@ -6,28 +6,19 @@
 #include <sstream>
 
 #include "cli/common.h"
-#include "cli/plot.h"
+#include "media/plot.h"
 #include "cli/registry.h"
-#include "cli/video_encoder.h"
+#include "media/video_encoder.h"
 #include "library/animate.h"
 #include "library/starter.h"
-#include "library/transcript.h"
+#include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "rig/measure.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
 
 namespace oris::cli {
-namespace {
-
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
-}
-
-}  // namespace
-
 void add_animate_command(CLI::App& app, Report& report) {
     auto* cmd = app.add_subcommand(
         "animate",
@@ -107,13 +98,13 @@ void add_animate_command(CLI::App& app, Report& report) {
         ao.fps = o->fps;
         ao.speech_weight = o->speech_weight;
         const auto view = render::parse_view(o->view);
-        library::TranscriptOptions to;
-        if (!o->format.empty()) to.format = library::parse_transcript_format(o->format);
-        if (!o->phone_set.empty()) to.phone_set = library::parse_phone_set(o->phone_set);
-        if (o->words) to.level = library::TranscriptLevel::Words;
-        std::optional<library::PronouncingDictionary> dict;
+        speech::TranscriptOptions to;
+        if (!o->format.empty()) to.format = speech::parse_transcript_format(o->format);
+        if (!o->phone_set.empty()) to.phone_set = speech::parse_phone_set(o->phone_set);
+        if (o->words) to.level = speech::TranscriptLevel::Words;
+        std::optional<speech::PronouncingDictionary> dict;
         if (!o->dictionary.empty()) {
-            dict = library::PronouncingDictionary::read(o->dictionary);
+            dict = speech::PronouncingDictionary::read(o->dictionary);
             to.dictionary = &*dict;
         }
         const library::EmotionTrack mood =
@@ -123,7 +114,7 @@ void add_animate_command(CLI::App& app, Report& report) {
 
         const auto lib = library::read_library(o->library);
         const auto face = rig::load_rigged_face(o->rig);
-        const auto timeline = library::read_transcript(o->transcript, to);
+        const auto timeline = speech::read_transcript(o->transcript, to);
         ao.limits = library::rig_limits(face.rig);
         const auto frames = library::animate(timeline, lib, mood, ao);
         const rig::Deformer deformer(face.rig, face.mesh);
@@ -132,7 +123,7 @@ void add_animate_command(CLI::App& app, Report& report) {
         std::vector<glm::dvec3> posed;
         std::vector<LipDimensions> dims(frames.size());
         std::unique_ptr<render::Renderer> renderer;
-        std::unique_ptr<VideoEncoder> video;
+        std::unique_ptr<media::VideoEncoder> video;
         fs::path video_tmp;
         if (!o->out.empty()) {
             video_tmp = fs::path(o->out);
@@ -141,14 +132,14 @@ void add_animate_command(CLI::App& app, Report& report) {
                 std::make_unique<render::Renderer>(o->width, o->height);  // one for all frames
             std::optional<fs::path> audio;
             if (!o->audio.empty()) audio = o->audio;
-            video = std::make_unique<VideoEncoder>(video_tmp, o->width, o->height, o->fps, audio);
+            video = std::make_unique<media::VideoEncoder>(video_tmp, o->width, o->height, o->fps, audio);
         }
         if (!o->meshes.empty()) fs::create_directories(o->meshes);
         try {
             for (std::size_t i = 0; i < frames.size(); ++i) {
                 deformer.pose(frames[i].contractions, posed);
                 dims[i] = rig::measure_lips(face.rig, posed, face.mesh.positions);
-                if (video) video->add(render_face(*renderer, face, posed, view, false));
+                if (video) video->add(media::render_face(*renderer, face, posed, view, false));
                 if (!o->meshes.empty()) {
                     char name[32];
                     std::snprintf(name, sizeof name, "frame_%05zu.obj", i);
@@ -178,13 +169,13 @@ void add_animate_command(CLI::App& app, Report& report) {
                 for (auto n : kLipDimNames) out << ',' << n << "_mm";
                 out << '\n';
                 for (std::size_t i = 0; i < frames.size(); ++i) {
-                    out << num(frames[i].time_s);
+                    out << general(frames[i].time_s);
                     for (int p = 0; p < kActuatorCount; ++p)
-                        out << ',' << num(frames[i].contractions[p]);
+                        out << ',' << general(frames[i].contractions[p]);
                     for (int d = 0; d < kLipDimCount; ++d) {
                         const auto& v = dims[i].mm[static_cast<std::size_t>(d)];
                         out << ',';
-                        if (v && std::isfinite(*v)) out << num(*v);
+                        if (v && std::isfinite(*v)) out << general(*v);
                     }
                     out << '\n';
                 }
@@ -193,13 +184,13 @@ void add_animate_command(CLI::App& app, Report& report) {
         }
         if (!o->plot.empty()) {
             std::vector<double> times;
-            PlotSeries w{"width mm", {40, 90, 200}, {}}, h{"openness mm", {210, 50, 40}, {}};
+            media::PlotSeries w{"width mm", {40, 90, 200}, {}}, h{"openness mm", {210, 50, 40}, {}};
             for (std::size_t i = 0; i < frames.size(); ++i) {
                 times.push_back(frames[i].time_s);
                 w.values.push_back(dims[i][LipDim::Width].value_or(NAN));
                 h.values.push_back(dims[i][LipDim::Openness].value_or(NAN));
             }
-            std::vector<PlotLabel> labels;
+            std::vector<media::PlotLabel> labels;
             for (const auto& p : timeline.phones)
                 labels.push_back(
                     {p.start_s,
@@ -210,7 +201,7 @@ void add_animate_command(CLI::App& app, Report& report) {
             const std::string title =
                 "lip trajectory: " + fs::path(o->transcript).filename().string() + " (" + o->mode +
                 ")";
-            const auto img = plot_lips(times, {w, h}, labels, title);
+            const auto img = media::plot_lips(times, {w, h}, labels, title);
             render::write_png(o->plot, img);
             written.push_back(o->plot);
         }
@@ -240,8 +231,8 @@ void add_animate_command(CLI::App& app, Report& report) {
         if (lib.rig_id != face.rig.id)
             report.lines.push_back("note: the library was made for rig '" + lib.rig_id +
                                    "', animating '" + face.rig.id + "'");
-        report.lines.push_back(std::to_string(frames.size()) + " frames at " + num(o->fps) +
-                               " fps (" + num(timeline.end_s()) + " s, " +
+        report.lines.push_back(std::to_string(frames.size()) + " frames at " + general(o->fps) +
+                               " fps (" + general(timeline.end_s()) + " s, " +
                                std::to_string(timeline.phones.size()) + " phones, mode " + o->mode +
                                ")");
         for (const auto& w : written) report.lines.push_back("wrote " + w);

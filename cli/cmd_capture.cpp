@@ -6,7 +6,7 @@
 
 #include "capture/capture.h"
 #include "capture/key_postures.h"
-#include "capture/transcript.h"
+#include "speech/labels.h"
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "rig/track_io.h"
@@ -28,7 +28,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         "capture", "measure the lips of a reference video frame by frame (dlib landmarks or painted lips)");
     struct Opts {
         std::string video, out, model = capture::kDefaultModelPath, profile, lip_colour, overlay;
-        std::string transcript, transcript_kind = "auto", dictionary = capture::kDefaultDictionaryPath, targets;
+        std::string transcript, transcript_kind = "auto", dictionary = speech::kDefaultDictionaryPath, targets;
         double mm_per_px = 0, profile_mm_per_px = 0, eye_mm = capture::kDefaultEyeCornerDistanceMm;
         double colour_tolerance = 20.0, smooth_cutoff = 0, smooth_beta = -1;
         int redetect_every = 25, neutral_frames = 5;
@@ -106,18 +106,18 @@ void add_capture_command(CLI::App& app, Report& report) {
         opt.validate();
 
         // The transcript is read before the video so a bad transcript fails fast.
-        std::vector<capture::TimedLabel> phones;
+        std::vector<speech::TimedLabel> phones;
         if (!o->transcript.empty()) {
-            const auto labels = capture::read_transcript(o->transcript);
+            const auto labels = speech::read_timed_labels(o->transcript);
             bool words = o->transcript_kind == "words";
             if (o->transcript_kind == "auto") {
                 words = std::filesystem::path(o->transcript).extension() == ".align" ||
                         !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
-                            return capture::is_arpabet(l.label) || capture::is_silence(l.label);
+                            return speech::is_arpabet(l.label) || speech::is_silence(l.label);
                         });
             }
-            phones = words ? capture::expand_to_phones(labels, capture::PronouncingDictionary::load(o->dictionary))
-                           : capture::phones_as_given(labels);
+            phones = words ? speech::expand_to_phones(labels, speech::PronouncingDictionary::read(o->dictionary))
+                           : speech::phones_as_given(labels);
         }
 
         int last_percent = -1;

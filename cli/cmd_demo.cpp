@@ -65,7 +65,7 @@ void add_demo_command(CLI::App& app, Report& report) {
                                       std::pair{render::View::Profile, "profile"},
                                       std::pair{render::View::ThreeQuarter, "three-quarter"}}) {
                 const fs::path p = fout / (std::string("neutral_") + name + ".png");
-                render::write_png(p, render_face(renderer, face, face.mesh.positions, view, view == render::View::Front));
+                render::write_png(p, media::render_face(renderer, face, face.mesh.positions, view, view == render::View::Front));
                 written.push_back(p.string());
             }
             // 3. Every actuator alone at full contraction, and a contact sheet of them.
@@ -75,24 +75,24 @@ void add_demo_command(CLI::App& app, Report& report) {
                 Activations a;
                 a[id] = face.rig.clamp(id)[1];
                 const auto posed = deformer.pose(a);
-                auto img = render_face(renderer, face, posed, render::View::Front, false);
+                auto img = media::render_face(renderer, face, posed, render::View::Front, false);
                 const fs::path p = fout / ("muscle_" + std::string(kActuatorNames[static_cast<std::size_t>(id)]) + ".png");
                 render::write_png(p, img);
                 tiles.push_back(std::move(img));
                 poses[std::string(kActuatorNames[static_cast<std::size_t>(id)])] = lip_json(face.rig, posed, face.mesh.positions)["mm"];
             }
             const fs::path sheet = fout / "muscles_contact_sheet.png";
-            render::write_png(sheet, contact_sheet(tiles, 7));
+            render::write_png(sheet, media::contact_sheet(tiles, 7));
             written.push_back(sheet.string());
             // 4. The six emotions of the face's hand-authored starter library (issue 4).
             std::vector<render::Image> emotion_tiles;
             const auto starter = library::starter_library(deformer);
             for (const auto& e : starter.emotions)
                 emotion_tiles.push_back(
-                    render_face(renderer, face, deformer.pose(e.contractions), render::View::Front, false));
+                    media::render_face(renderer, face, deformer.pose(e.contractions), render::View::Front, false));
             // rows: sadness fear contempt / surprise happiness anger
             const fs::path emotions = fout / "emotions_contact_sheet.png";
-            render::write_png(emotions, contact_sheet(emotion_tiles, 3));
+            render::write_png(emotions, media::contact_sheet(emotion_tiles, 3));
             written.push_back(emotions.string());
             faces.push_back({{"face", f.name}, {"rig", rig_path.string()}, {"sheet", sheet.string()},
                              {"outputs", written.size() + tiles.size()}, {"lips_at_full_contraction", poses}});

@@ -21,24 +21,19 @@
 #include "fit/fit_track.h"
 #include "fit/lip_model.h"
 #include "fit/viseme_targets.h"
-#include "library/phonemes.h"
+#include "speech/phonemes.h"
 #include "library/viseme_library.h"
 #include "rig/measure.h"
 #include "rig/track_io.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/format.h"
 
 namespace oris::cli {
 namespace {
 
 using nlohmann::ordered_json;
-
-std::string fmt(double v, int precision = 3) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", precision, v);
-    return b;
-}
 
 std::string dim_name(LipDim d) { return std::string(kLipDimNames[static_cast<std::size_t>(d)]); }
 
@@ -52,7 +47,7 @@ ordered_json misses_json(const fit::FitReport& r) {
 std::string misses_text(const fit::FitReport& r) {
     std::string s;
     for (const auto& m : r.out_of_reach)
-        s += (s.empty() ? "" : ", ") + dim_name(m.dim) + " " + fmt(m.residual_mm, 2) + " mm";
+        s += (s.empty() ? "" : ", ") + dim_name(m.dim) + " " + fixed(m.residual_mm, 2) + " mm";
     return s;
 }
 
@@ -165,9 +160,9 @@ void fit_track_command(const FitOpts& o, Report& report) {
     report.lines.push_back("wrote " + o.out + ": " + std::to_string(result.fitted) + " of " +
                            std::to_string(result.frames.size()) + " frames fitted, " +
                            std::to_string(result.skipped) + " skipped, worst residual " +
-                           fmt(result.max_residual_mm) + " mm, " +
+                           fixed(result.max_residual_mm, 3) + " mm, " +
                            std::to_string(result.out_of_reach_frames) + " frames out of reach (> " +
-                           fmt(o.tolerance_mm, 2) + " mm), " + fmt(result.time_ms, 1) + " ms");
+                           fixed(o.tolerance_mm, 2) + " mm), " + fixed(result.time_ms, 1) + " ms");
 }
 
 void fit_targets_command(const FitOpts& o, Report& report) {
@@ -176,9 +171,9 @@ void fit_targets_command(const FitOpts& o, Report& report) {
     const auto model = fit::make_lip_model(deformer);
     const auto targets = fit::read_viseme_targets(o.targets);
     const auto unit = parse_unit(o.unit);
-    library::PhoneSet set;
+    speech::PhoneSet set;
     try {
-        set = library::parse_phone_set(targets.phone_set);
+        set = speech::parse_phone_set(targets.phone_set);
     } catch (const InvalidInput& e) {
         throw InvalidInput(o.targets + ": phone_set: " + e.what());
     }
@@ -197,7 +192,7 @@ void fit_targets_command(const FitOpts& o, Report& report) {
     std::map<int, const fit::VisemeTarget*> by_code;
     ordered_json unmapped = ordered_json::array();
     for (const auto& t : targets.targets) {
-        const auto code = library::map_phone(t.label, set);
+        const auto code = speech::map_phone(t.label, set);
         if (!code) {
             unmapped.push_back(t.label);
             notes.push_back("label '" + t.label + "' is not a " + targets.phone_set +
@@ -297,7 +292,7 @@ void fit_targets_command(const FitOpts& o, Report& report) {
                       {"notes", notes}};
     report.lines.insert(report.lines.begin(),
                         "wrote " + o.out + ": " + std::to_string(fitted) +
-                            " visemes fitted (worst residual " + fmt(worst) + " mm), " +
+                            " visemes fitted (worst residual " + fixed(worst, 3) + " mm), " +
                             std::to_string(uncovered.size()) + " not covered by a target (" +
                             (o.base.empty() ? "left at rest" : "carried over from " + o.base) +
                             ")");
@@ -464,8 +459,8 @@ void add_refit_command(CLI::App& app, Report& report) {
         report.lines.insert(report.lines.begin(),
                             "wrote " + o->out + ": " + std::to_string(refitted) +
                                 " entries refitted onto " + face.rig.id + " (worst residual " +
-                                fmt(worst) + " mm, " + std::to_string(out_of_reach.size()) +
-                                " out of reach beyond " + fmt(tolerance, 2) + " mm), " +
+                                fixed(worst, 3) + " mm, " + std::to_string(out_of_reach.size()) +
+                                " out of reach beyond " + fixed(tolerance, 2) + " mm), " +
                                 std::to_string(carried.size()) + " carried over by contractions");
     });
 }
@@ -514,7 +509,7 @@ std::string html_report(const std::vector<Verdict>& rows,
          ".fail{color:#b00}.pass{color:#070}img{border:1px solid #999}</style></head><body>\n";
     h << "<h1>oris validate</h1><p>Library <code>" << html_escape(library_path)
       << "</code> on rig <code>" << html_escape(face.rig.id) << "</code>, tolerance "
-      << fmt(tolerance_mm, 2) << " mm: <b>" << checked - fails << " of " << checked << " pass</b>"
+      << fixed(tolerance_mm, 2) << " mm: <b>" << checked - fails << " of " << checked << " pass</b>"
       << (fails ? ", <span class=fail>" + std::to_string(fails) + " fail</span>" : "")
       << ". Worst entries first.</p>\n";
     // Bar chart of each entry's worst |residual|, with the tolerance line.
@@ -530,16 +525,16 @@ std::string html_report(const std::vector<Verdict>& rows,
         const double w = chart_w * r.worst_mm / max_mm;
         h << "<text x=\"" << label_w - 4 << "\" y=\"" << y + 11 << "\" text-anchor=\"end\">"
           << html_escape(r.name) << "</text><rect x=\"" << label_w << "\" y=\"" << y + 2
-          << "\" width=\"" << fmt(std::max(w, 0.5), 1) << "\" height=\"" << bar_h - 3
+          << "\" width=\"" << fixed(std::max(w, 0.5), 1) << "\" height=\"" << bar_h - 3
           << "\" fill=\"" << (r.pass ? "#4a9d4a" : "#c83c3c") << "\"/><text x=\"" << label_w + w + 4
-          << "\" y=\"" << y + 11 << "\">" << fmt(r.worst_mm, 2) << " " << dim_name(r.worst_dim)
+          << "\" y=\"" << y + 11 << "\">" << fixed(r.worst_mm, 2) << " " << dim_name(r.worst_dim)
           << "</text>\n";
         y += bar_h;
     }
     const double tol_x = label_w + chart_w * tolerance_mm / max_mm;
-    h << "<line x1=\"" << fmt(tol_x, 1) << "\" y1=\"0\" x2=\"" << fmt(tol_x, 1) << "\" y2=\"" << y
-      << "\" stroke=\"#333\" stroke-dasharray=\"4 3\"/><text x=\"" << fmt(tol_x, 1) << "\" y=\""
-      << y + 14 << "\" text-anchor=\"middle\">tolerance " << fmt(tolerance_mm, 2)
+    h << "<line x1=\"" << fixed(tol_x, 1) << "\" y1=\"0\" x2=\"" << fixed(tol_x, 1) << "\" y2=\"" << y
+      << "\" stroke=\"#333\" stroke-dasharray=\"4 3\"/><text x=\"" << fixed(tol_x, 1) << "\" y=\""
+      << y + 14 << "\" text-anchor=\"middle\">tolerance " << fixed(tolerance_mm, 2)
       << " mm</text>\n</svg>\n";
     h << "<h2>Entries</h2>\n";
     std::vector<glm::dvec3> posed;
@@ -550,9 +545,9 @@ std::string html_report(const std::vector<Verdict>& rows,
         if (r.entry) {
             deformer.pose(r.entry->contractions, posed);
             h << "<img alt=\"front\" src=\""
-              << png_data_uri(render_face(renderer, face, posed, render::View::Front, false), tmp)
+              << png_data_uri(media::render_face(renderer, face, posed, render::View::Front, false), tmp)
               << "\"> <img alt=\"profile\" src=\""
-              << png_data_uri(render_face(renderer, face, posed, render::View::Profile, false), tmp)
+              << png_data_uri(media::render_face(renderer, face, posed, render::View::Profile, false), tmp)
               << "\">";
         }
         h << "</div><div>";
@@ -566,8 +561,8 @@ std::string html_report(const std::vector<Verdict>& rows,
                 if (!r.target[d]) continue;
                 const bool bad = std::abs(*r.residual[d]) > tolerance_mm;
                 h << "<tr" << (bad ? " class=fail" : "") << "><td style=\"text-align:left\">"
-                  << dim_name(d) << "</td><td>" << fmt(*r.target[d], 2) << "</td><td>"
-                  << fmt(*r.achieved[d], 2) << "</td><td>" << fmt(*r.residual[d], 2)
+                  << dim_name(d) << "</td><td>" << fixed(*r.target[d], 2) << "</td><td>"
+                  << fixed(*r.achieved[d], 2) << "</td><td>" << fixed(*r.residual[d], 2)
                   << "</td></tr>";
             }
             h << "</table>";
@@ -578,7 +573,7 @@ std::string html_report(const std::vector<Verdict>& rows,
             for (int i = 0; i < kActuatorCount; ++i)
                 if (r.entry->contractions[i] != 0) {
                     h << (any ? ", " : "") << kActuatorNames[static_cast<std::size_t>(i)] << " "
-                      << fmt(r.entry->contractions[i], 2);
+                      << fixed(r.entry->contractions[i], 2);
                     any = true;
                 }
             h << (any ? "" : "none (rest)") << "</p>";
@@ -673,7 +668,7 @@ void add_validate_command(CLI::App& app, Report& report) {
         int fails = 0, checked = 0;
         ordered_json entries = ordered_json::array();
         report.lines.push_back("validate " + o->library + " on " + face.rig.id + " (tolerance " +
-                               fmt(o->tolerance_mm, 2) + " mm), worst first:");
+                               fixed(o->tolerance_mm, 2) + " mm), worst first:");
         for (const auto& r : rows) {
             ordered_json j = {{"name", r.name},
                               {"kind", r.viseme ? "viseme" : "emotion"},

@@ -4,9 +4,9 @@
 #include <cstdio>
 
 #include "cli/common.h"
-#include "cli/plot.h"
+#include "media/plot.h"
 #include "cli/registry.h"
-#include "cli/library_posture.h"
+#include "library/posture.h"
 #include "library/animate.h"
 #include "library/lip_checks.h"
 #include "library/starter.h"
@@ -62,29 +62,10 @@ int check_library(const library::VisemeLibrary& lib,
 
 void label_tile(render::Image& img, const std::string& text) {
     const unsigned char white[3] = {250, 250, 250};
-    draw_text(img, 8, 8, text, white, 3);
+    media::draw_text(img, 8, 8, text, white, 3);
 }
 
 }  // namespace
-
-//! A static posture (the paper's Figure 6): viseme `code` (or rest) blended with `mood` at one
-//! instant, with the animator's closure protection and clamps.
-Activations posture(const library::VisemeLibrary& lib,
-                    const rig::Rig& rig,
-                    int code,
-                    const library::EmotionTrack& mood,
-                    double speech_weight) {
-    library::Key k;
-    k.code = code;
-    k.target = lib.visemes[static_cast<std::size_t>(code)].contractions;
-    library::AnimateOptions o;
-    o.speech_weight = speech_weight;
-    o.limits = library::rig_limits(rig);
-    o.validate();
-    const std::vector<library::Key> keys{k};
-    const std::vector<double> times{0.0};
-    return library::blend_emotion({k.target}, keys, times, mood, lib, o)[0];
-}
 
 int parse_viseme(const std::string& code) {
     if (code.empty()) return 0;
@@ -195,12 +176,12 @@ void add_library_command(CLI::App& app, Report& report) {
                                "': expected a .png, .obj, .ply, .off or .stl file");
         const auto lib = library::read_library(po->library);
         const auto face = rig::load_rigged_face(po->rig);
-        const Activations a = posture(lib, face.rig, code, mood, po->speech_weight);
+        const Activations a = library::posture(lib, face.rig, code, mood, po->speech_weight);
         const rig::Deformer deformer(face.rig, face.mesh);
         const auto posed = deformer.pose(a);
         if (ext == ".png") {
             render::Renderer renderer(po->width, po->height);
-            render::write_png(po->out, render_face(renderer, face, posed, view, false));
+            render::write_png(po->out, media::render_face(renderer, face, posed, view, false));
         } else {
             rig::write_mesh(po->out, face.mesh, posed);
         }
@@ -250,21 +231,21 @@ void add_library_command(CLI::App& app, Report& report) {
         std::vector<glm::dvec3> posed;
         if (so2->what == "visemes") {
             for (int v = 0; v < library::kVisemeCount; ++v) {
-                deformer.pose(posture(lib, face.rig, v, mood, 1.0), posed);
-                tiles.push_back(render_face(renderer, face, posed, render::View::Front, false));
+                deformer.pose(library::posture(lib, face.rig, v, mood, 1.0), posed);
+                tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
                 label_tile(tiles.back(),
                            std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]));
             }
         } else {
             for (int e = 0; e < library::kEmotionCount; ++e) {
                 deformer.pose(lib.emotions[static_cast<std::size_t>(e)].contractions, posed);
-                tiles.push_back(render_face(renderer, face, posed, render::View::Front, false));
+                tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
                 label_tile(tiles.back(),
                            std::string(library::kEmotionNames[static_cast<std::size_t>(e)]));
             }
         }
         const int columns = so2->what == "emotions" ? std::min(so2->columns, 3) : so2->columns;
-        render::write_png(so2->out, contact_sheet(tiles, columns));
+        render::write_png(so2->out, media::contact_sheet(tiles, columns));
         report.summary = {{"command", "library sheet"},
                           {"output", so2->out},
                           {"what", so2->what},

@@ -4,7 +4,7 @@
 #include <sstream>
 
 #include "cli/common.h"
-#include "cli/library_posture.h"
+#include "library/posture.h"
 #include "cli/registry.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
@@ -57,7 +57,7 @@ void add_pose_command(CLI::App& app, Report& report) {
         if (!o->library.empty()) {
             const int code = parse_viseme(o->viseme);
             const auto mood = o->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(o->emotion);
-            a = posture(library::read_library(o->library), face.rig, code, mood, o->speech_weight);
+            a = library::posture(library::read_library(o->library), face.rig, code, mood, o->speech_weight);
             const Activations extra = parse_set(o->set, face.rig);
             for (int i = 0; i < kActuatorCount; ++i)
                 if (extra[i] != 0) a[i] = extra[i];
@@ -70,7 +70,7 @@ void add_pose_command(CLI::App& app, Report& report) {
         const auto posed = deformer.pose(a);
         if (image) {
             render::Renderer renderer(o->width, o->height);
-            render::write_png(o->out, render_face(renderer, face, posed, view, o->show_muscles));
+            render::write_png(o->out, media::render_face(renderer, face, posed, view, o->show_muscles));
         } else {
             rig::write_mesh(o->out, face.mesh, posed);
         }

@@ -6,18 +6,19 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "capture/align.h"
+#include "speech/align.h"
 #include "cli/common.h"
 #include "cli/registry.h"
-#include "cli/speech_synth.h"
-#include "cli/video_encoder.h"
+#include "speech/synth.h"
+#include "media/video_encoder.h"
 #include "library/animate.h"
 #include "library/starter.h"
-#include "library/transcript.h"
+#include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "rig/measure.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
 
 namespace oris::cli {
 namespace {
@@ -51,12 +52,10 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
                     "CSV of the animation's per-frame lip dimensions (time_s, <dimension>_mm)");
 }
 
-std::string num(double v);
-
 // Animates `timeline` with the library; writes the MP4 (audio muxed) through a temporary file
 // when `out` is not empty, and the per-frame lip dimensions to a.curves when given. Returns the
 // number of frames.
-std::size_t animate_to_mp4(const library::PhonemeTimeline& timeline,
+std::size_t animate_to_mp4(const speech::PhonemeTimeline& timeline,
                            const AnimateArgs& a,
                            const fs::path& audio,
                            const fs::path& out) {
@@ -81,12 +80,12 @@ std::size_t animate_to_mp4(const library::PhonemeTimeline& timeline,
         tmp.replace_extension(".tmp" + out.extension().string());
         try {
             render::Renderer renderer(a.width, a.height);
-            VideoEncoder video(tmp, a.width, a.height, a.fps, audio);
+            media::VideoEncoder video(tmp, a.width, a.height, a.fps, audio);
             for (const auto& f : frames) {
                 deformer.pose(f.contractions, posed);
                 if (!a.curves.empty())
                     dims.push_back(rig::measure_lips(face.rig, posed, face.mesh.positions));
-                video.add(render_face(renderer, face, posed, view, false));
+                video.add(media::render_face(renderer, face, posed, view, false));
             }
             video.finish();
         } catch (...) {
@@ -109,11 +108,11 @@ std::size_t animate_to_mp4(const library::PhonemeTimeline& timeline,
             for (auto n : kLipDimNames) o << ',' << n << "_mm";
             o << '\n';
             for (std::size_t i = 0; i < frames.size(); ++i) {
-                o << num(frames[i].time_s);
+                o << general(frames[i].time_s);
                 for (int d = 0; d < kLipDimCount; ++d) {
                     const auto& v = dims[i].mm[static_cast<std::size_t>(d)];
                     o << ',';
-                    if (v && std::isfinite(*v)) o << num(*v);
+                    if (v && std::isfinite(*v)) o << general(*v);
                 }
                 o << '\n';
             }
@@ -122,21 +121,15 @@ std::size_t animate_to_mp4(const library::PhonemeTimeline& timeline,
     return frames.size();
 }
 
-std::string num(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
-}
-
 // An alignment as a PhonemeTimeline (DECtalk codes) covering the whole audio.
-library::PhonemeTimeline alignment_timeline(const capture::Alignment& a) {
-    library::PhonemeTimeline t;
+speech::PhonemeTimeline alignment_timeline(const speech::Alignment& a) {
+    speech::PhonemeTimeline t;
     double prev = 0;
     for (const auto& p : a.phones) {
         if (p.start_s > prev) t.phones.push_back({prev, p.start_s, 0, "sil"});
         const double start = std::max(prev, p.start_s);
         if (p.end_s <= start) continue;
-        const auto code = library::map_phone(p.label, library::PhoneSet::Arpabet);
+        const auto code = speech::map_phone(p.label, speech::PhoneSet::Arpabet);
         t.phones.push_back({start, p.end_s, code.value_or(0), p.label});
         prev = p.end_s;
     }
@@ -145,7 +138,7 @@ library::PhonemeTimeline alignment_timeline(const capture::Alignment& a) {
 }
 
 // Writes ARPAbet phone timings: .lab in HTK 100 ns units, anything else (.tsv) in seconds.
-void write_alignment(const fs::path& path, const capture::Alignment& a) {
+void write_alignment(const fs::path& path, const speech::Alignment& a) {
     const bool lab = path.extension() == ".lab";
     if (!lab && path.extension() != ".tsv")
         throw InvalidInput(path.string() + ": expected a .lab (HTK) or .tsv transcript name");
@@ -156,12 +149,12 @@ void write_alignment(const fs::path& path, const capture::Alignment& a) {
                 out << std::llround(p.start_s * 1e7) << ' ' << std::llround(p.end_s * 1e7) << ' '
                     << p.label << '\n';
             else
-                out << num(p.start_s) << '\t' << num(p.end_s) << '\t' << p.label << '\n';
+                out << general(p.start_s) << '\t' << general(p.end_s) << '\t' << p.label << '\n';
         }
     });
 }
 
-nlohmann::ordered_json alignment_json(const capture::Alignment& a) {
+nlohmann::ordered_json alignment_json(const speech::Alignment& a) {
     nlohmann::ordered_json words = nlohmann::ordered_json::array(),
                            phones = nlohmann::ordered_json::array();
     for (const auto& w : a.words)
@@ -179,16 +172,16 @@ nlohmann::ordered_json alignment_json(const capture::Alignment& a) {
     return j;
 }
 
-void alignment_lines(const capture::Alignment& a, Report& report) {
+void alignment_lines(const speech::Alignment& a, Report& report) {
     if (a.recognised)
         report.lines.push_back("no --text: phone recognition (not forced alignment), " +
                                std::to_string(a.phones.size()) + " phones");
     else
         report.lines.push_back(std::to_string(a.words.size()) + " words, " +
                                std::to_string(a.phones.size()) + " phones aligned in " +
-                               num(a.audio_s) + " s (short-phone share " +
-                               num(a.short_phone_share) + ", silenced-speech share " +
-                               num(a.silenced_speech_share) + ")");
+                               general(a.audio_s) + " s (short-phone share " +
+                               general(a.short_phone_share) + ", silenced-speech share " +
+                               general(a.silenced_speech_share) + ")");
     if (!a.letter_to_sound_words.empty()) {
         std::string w;
         for (const auto& x : a.letter_to_sound_words) w += (w.empty() ? "" : ", ") + x;
@@ -200,10 +193,10 @@ void alignment_lines(const capture::Alignment& a, Report& report) {
 }
 
 // --g2p: espeak-ng's pronunciation of a word missing from the dictionary, in ARPAbet.
-void use_espeak_letter_to_sound(capture::AlignOptions& ao) {
+void use_espeak_letter_to_sound(speech::AlignOptions& ao) {
     ao.letter_to_sound = [](const std::string& word) {
         try {
-            return capture::espeak_to_arpabet(espeak_phonemes(word));
+            return speech::espeak_to_arpabet(speech::espeak_phonemes(word));
         } catch (const InvalidInput& e) {
             throw InvalidInput("--g2p: \"" + word + "\": " + e.what());
         }
@@ -217,7 +210,7 @@ void add_say_command(CLI::App& app, Report& report) {
         "say", "text-to-visual-speech: espeak-ng speech animated with a viseme library to MP4");
     struct Opts {
         std::string text, out, transcript_out, wav_out;
-        SpeechOptions speech;
+        speech::SpeechOptions speech;
         AnimateArgs anim;
     };
     auto o = std::make_shared<Opts>();
@@ -236,20 +229,20 @@ void add_say_command(CLI::App& app, Report& report) {
             o->anim.curves.empty())
             throw InvalidInput(
                 "say: nothing to write: give -o, --transcript-out, --wav-out or --curves");
-        std::optional<library::TranscriptFormat> tformat;
-        if (!o->transcript_out.empty()) tformat = library::format_from_path(o->transcript_out);
+        std::optional<speech::TranscriptFormat> tformat;
+        if (!o->transcript_out.empty()) tformat = speech::format_from_path(o->transcript_out);
         if (!o->anim.emotion.empty()) library::parse_emotion(o->anim.emotion);  // check early
         render::parse_view(o->anim.view);
 
-        const auto syn = synthesise(o->text, o->speech);
-        const auto timeline = synthesis_timeline(syn);
+        const auto syn = speech::synthesise(o->text, o->speech);
+        const auto timeline = speech::synthesis_timeline(syn);
         std::vector<std::string> written;
         if (!o->wav_out.empty()) {
-            write_wav(o->wav_out, syn.samples, syn.sample_rate);
+            speech::write_wav(o->wav_out, syn.samples, syn.sample_rate);
             written.push_back(o->wav_out);
         }
         if (tformat) {
-            library::write_transcript(o->transcript_out, timeline, *tformat);
+            speech::write_transcript(o->transcript_out, timeline, *tformat);
             written.push_back(o->transcript_out);
         }
         std::size_t frames = 0;
@@ -257,7 +250,7 @@ void add_say_command(CLI::App& app, Report& report) {
             // the audio goes to the encoder as a WAV next to the output, removed afterwards
             fs::path wav = o->out;
             wav.replace_extension(".say.tmp.wav");
-            write_wav(wav, syn.samples, syn.sample_rate);
+            speech::write_wav(wav, syn.samples, syn.sample_rate);
             try {
                 frames = animate_to_mp4(timeline, o->anim, wav, o->out);
             } catch (...) {
@@ -296,7 +289,7 @@ void add_say_command(CLI::App& app, Report& report) {
                           {"outputs", written}};
         report.lines.push_back(std::to_string(syn.words.size()) + " words, " +
                                std::to_string(syn.phones.size()) + " espeak phonemes, " +
-                               num(syn.duration_s()) + " s of speech");
+                               general(syn.duration_s()) + " s of speech");
         for (const auto& w : written) report.lines.push_back("wrote " + w);
     });
 }
@@ -322,12 +315,12 @@ void add_align_command(CLI::App& app, Report& report) {
             if (ext != ".lab" && ext != ".tsv")
                 throw InvalidInput(o->out + ": expected a .lab (HTK) or .tsv transcript name");
         }
-        capture::AlignOptions ao;
+        speech::AlignOptions ao;
         if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
         if (o->g2p) use_espeak_letter_to_sound(ao);
         std::optional<std::string> text;
         if (!o->text.empty()) text = o->text;
-        const auto a = capture::align_audio(o->audio, text, ao);
+        const auto a = speech::align_audio(o->audio, text, ao);
         if (!o->out.empty()) write_alignment(o->out, a);
         report.summary = {{"command", "align"}, {"audio", o->audio}};
         const auto aj = alignment_json(a);
@@ -359,10 +352,10 @@ void add_sync_command(CLI::App& app, Report& report) {
     cmd->callback([o, &report] {
         if (!o->anim.emotion.empty()) library::parse_emotion(o->anim.emotion);  // check early
         render::parse_view(o->anim.view);
-        capture::AlignOptions ao;
+        speech::AlignOptions ao;
         if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
         if (o->g2p) use_espeak_letter_to_sound(ao);
-        const auto a = capture::align_audio(o->audio, o->text, ao);
+        const auto a = speech::align_audio(o->audio, o->text, ao);
         std::vector<std::string> written;
         if (!o->transcript_out.empty()) {
             write_alignment(o->transcript_out, a);

@@ -9,7 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "render/render.h"
+#include "media/face_image.h"
 #include "rig/deform.h"
 #include "rig/rig_io.h"
 
@@ -27,20 +27,13 @@ struct Report {
 //! \throw oris::InvalidInput naming the entry ("--set: 'zygomatic_majr' is not a muscle ...").
 Activations parse_set(const std::string& spec, const rig::Rig& rig);
 
-//! Renders `positions` (the rig's cut mesh) with the rig's regions; muscles as segments if asked.
-render::Image render_face(render::Renderer& renderer,
-                          const rig::RiggedFace& face,
-                          const std::vector<glm::dvec3>& positions,
-                          render::View view,
-                          bool show_muscles);
-
 //! Lip dimensions as JSON: {"width_mm": ..., ...} and normalised {"width": ...}.
 nlohmann::ordered_json lip_json(const rig::Rig& rig,
                         const std::vector<glm::dvec3>& posed,
                         const std::vector<glm::dvec3>& rest);
 
-//! Pastes images into a grid (all the same size), with a gap.
-render::Image contact_sheet(const std::vector<render::Image>& images, int columns);
+//! A DECtalk code given to --viseme ("" = rest). \throw oris::InvalidInput naming the option.
+int parse_viseme(const std::string& code);
 
 //! The folder with the bundled samples: $ORIS_SAMPLES, else the source tree's samples/.
 std::filesystem::path samples_dir();

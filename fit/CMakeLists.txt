@@ -21,6 +21,3 @@ foreach(dep Ceres::ceres Eigen3::Eigen)
 endforeach()
 # GCC 12 false positive in OpenMesh's Property.hh (rig/mesh.h), as on oris_rig.
 target_compile_options(oris_fit PRIVATE -Wno-maybe-uninitialized)
-
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_SOURCES ${PROJECT_SOURCE_DIR}/cli/cmd_fit.cpp)
-set_property(GLOBAL APPEND PROPERTY ORIS_CLI_LIBS oris::fit oris::trackio)

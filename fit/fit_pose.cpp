@@ -8,19 +8,14 @@
 #include "fit/detail/costs.h"
 #include "fit/detail/problem.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
 
 namespace oris::fit {
 namespace {
 
-std::string num(double v) {
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
 void check_weight(double v, const char* field) {
     if (!std::isfinite(v) || v < 0)
-        throw InvalidInput(std::string("fit options: ") + field + " = " + num(v) +
+        throw InvalidInput(std::string("fit options: ") + field + " = " + general(v) +
                            ": expected a finite value >= 0");
 }
 
@@ -51,11 +46,11 @@ void check_target(const LipDimensions& mm, const std::string& where) {
             where + "." + std::string(kLipDimNames[static_cast<std::size_t>(i)]);
         const double v = *mm[d];
         if (!std::isfinite(v))
-            throw InvalidInput(field + ": " + num(v) + ": expected a finite number");
+            throw InvalidInput(field + ": " + general(v) + ": expected a finite number");
         if (d == LipDim::Width && v <= 0)
-            throw InvalidInput(field + ": " + num(v) + " mm: a width must be > 0");
+            throw InvalidInput(field + ": " + general(v) + " mm: a width must be > 0");
         if (d == LipDim::OuterHeight && v < 0)
-            throw InvalidInput(field + ": " + num(v) +
+            throw InvalidInput(field + ": " + general(v) +
                                " mm: the outer lip height cannot be negative");
     }
     if (!any) throw InvalidInput(where + ": no dimension observed (every value is null)");

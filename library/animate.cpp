@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "library/phonemes.h"
+#include "speech/phonemes.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
 
@@ -233,17 +233,12 @@ EmotionTrack parse_emotion(std::string_view spec) {
 }
 
 EmotionTrack read_emotion_track(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path.string() + ": cannot open the emotion track");
     EmotionTrack track;
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-        ++n;
+    for_each_line(path, "cannot open the emotion track", [&](const std::string& line, int n) {
         std::istringstream ls(line);
         std::string t, name, w;
         ls >> t;
-        if (t.empty() || t[0] == '#') continue;
+        if (t.empty() || t[0] == '#') return;
         ls >> name >> w;
         const std::string at = path.string() + ":" + std::to_string(n);
         if (w.empty()) throw InvalidInput(at + ": expected 'time_s emotion weight'");
@@ -260,7 +255,7 @@ EmotionTrack read_emotion_track(const std::filesystem::path& path) {
         if (!(k.weight >= 0 && k.weight <= 1))
             throw InvalidInput(at + ": weight " + w + " outside [0, 1]");
         track.keys.push_back(k);
-    }
+    });
     std::stable_sort(track.keys.begin(),
                      track.keys.end(),
                      [](const EmotionKey& a, const EmotionKey& b) { return a.time_s < b.time_s; });
@@ -336,7 +331,7 @@ void AnimateOptions::validate() const {
     }
 }
 
-std::vector<Key> key_visemes(const PhonemeTimeline& timeline, const VisemeLibrary& lib) {
+std::vector<Key> key_visemes(const speech::PhonemeTimeline& timeline, const VisemeLibrary& lib) {
     std::vector<Key> keys;
     const auto& ph = timeline.phones;
     const int hx = code_of("hx"), q = code_of("q");
@@ -350,7 +345,7 @@ std::vector<Key> key_visemes(const PhonemeTimeline& timeline, const VisemeLibrar
         k.target = lib.visemes[static_cast<std::size_t>(k.code)].contractions;
         if (k.code == hx) {  // "next V": the lips already take the coming vowel's shape
             for (std::size_t j = i + 1; j < ph.size() && ph[j].code != 0; ++j)
-                if (is_vowel(ph[j].code)) {
+                if (speech::is_vowel(ph[j].code)) {
                     k.target = lib.visemes[static_cast<std::size_t>(ph[j].code)].contractions;
                     break;
                 }
@@ -469,7 +464,7 @@ std::vector<double> frame_times(double duration_s, double fps) {
     return t;
 }
 
-std::vector<AnimationFrame> animate_at(const PhonemeTimeline& timeline,
+std::vector<AnimationFrame> animate_at(const speech::PhonemeTimeline& timeline,
                                        const VisemeLibrary& lib,
                                        const EmotionTrack& mood,
                                        const AnimateOptions& options,
@@ -484,7 +479,7 @@ std::vector<AnimationFrame> animate_at(const PhonemeTimeline& timeline,
     return frames;
 }
 
-std::vector<AnimationFrame> animate(const PhonemeTimeline& timeline,
+std::vector<AnimationFrame> animate(const speech::PhonemeTimeline& timeline,
                                     const VisemeLibrary& lib,
                                     const EmotionTrack& mood,
                                     const AnimateOptions& options) {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "library/transcript.h"
+#include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "rig/vocab/muscles.h"
 
@@ -93,7 +93,7 @@ struct Key {
     int code = 0;
     Activations target;
 };
-std::vector<Key> key_visemes(const PhonemeTimeline& timeline, const VisemeLibrary& lib);
+std::vector<Key> key_visemes(const speech::PhonemeTimeline& timeline, const VisemeLibrary& lib);
 
 //! Speech contractions (no emotion) at each time, by the chosen transition mode.
 std::vector<Activations> speech_trajectory(const std::vector<Key>& keys,
@@ -137,13 +137,13 @@ struct AnimationFrame {
 std::vector<double> frame_times(double duration_s, double fps);
 
 //! The whole chain at the given times. \throw oris::InvalidInput from options.validate().
-std::vector<AnimationFrame> animate_at(const PhonemeTimeline& timeline,
+std::vector<AnimationFrame> animate_at(const speech::PhonemeTimeline& timeline,
                                        const VisemeLibrary& lib,
                                        const EmotionTrack& mood,
                                        const AnimateOptions& options,
                                        const std::vector<double>& times);
 //! At frame_times(timeline.end_s(), options.fps).
-std::vector<AnimationFrame> animate(const PhonemeTimeline& timeline,
+std::vector<AnimationFrame> animate(const speech::PhonemeTimeline& timeline,
                                     const VisemeLibrary& lib,
                                     const EmotionTrack& mood,
                                     const AnimateOptions& options);

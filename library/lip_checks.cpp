@@ -4,17 +4,9 @@
 #include <cstdio>
 
 #include "library/viseme_library.h"
+#include "rig/vocab/format.h"
 
 namespace oris::library {
-namespace {
-
-std::string fmt(double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.2f", v);
-    return b;
-}
-
-}  // namespace
 
 LipRequirement lip_requirement(int code) {
     if (code < 0 || code >= kVisemeCount) return LipRequirement::None;
@@ -42,7 +34,7 @@ LipCheck check_lips(LipRequirement req,
             const auto h = need(LipDim::Openness, mm), h0 = need(LipDim::Openness, rest_mm);
             if (!h || !h0) break;
             out.pass = *h < kClosedOpennessMm;
-            out.what = "openness " + fmt(*h) + " mm < " + fmt(kClosedOpennessMm) + " mm";
+            out.what = "openness " + fixed(*h, 2) + " mm < " + fixed(kClosedOpennessMm, 2) + " mm";
             return out;
         }
         case LipRequirement::TeethTuck: {
@@ -53,8 +45,8 @@ LipCheck check_lips(LipRequirement req,
             const double t = kUpperTeethShowFraction * s;
             const double gap = *l + *h0 - t;  // > 0: the lower lip is below the teeth line
             out.pass = gap <= 1e-9 && *u >= 0;
-            out.what = "lower lip " + fmt(-gap) + " mm above the teeth line (" + fmt(t) +
-                       " mm below the resting upper lip), upper lip raise " + fmt(*u) + " mm";
+            out.what = "lower lip " + fixed(-gap, 2) + " mm above the teeth line (" + fixed(t, 2) +
+                       " mm below the resting upper lip), upper lip raise " + fixed(*u, 2) + " mm";
             return out;
         }
         case LipRequirement::Rounded:
@@ -65,18 +57,18 @@ LipCheck check_lips(LipRequirement req,
             if (!w || !w0 || !pr) break;
             const double narrowing = *w0 - *w;
             out.pass = narrowing >= kRoundedNarrowingFraction * s && *pr > 0;
-            out.what = "width " + fmt(narrowing) + " mm narrower (need " +
-                       fmt(kRoundedNarrowingFraction * s) + "), " +
+            out.what = "width " + fixed(narrowing, 2) + " mm narrower (need " +
+                       fixed(kRoundedNarrowingFraction * s, 2) + "), " +
                        (req == LipRequirement::Rounded ? "upper-lip protrusion " : "protrusion ") +
-                       fmt(*pr) + " mm (need > 0)";
+                       fixed(*pr, 2) + " mm (need > 0)";
             return out;
         }
         case LipRequirement::Open: {
             const auto h = need(LipDim::Openness, mm), h0 = need(LipDim::Openness, rest_mm);
             if (!h || !h0) break;
             out.pass = *h - *h0 >= kOpenVowelFraction * s;
-            out.what = "openness " + fmt(*h - *h0) + " mm above rest (need " +
-                       fmt(kOpenVowelFraction * s) + ")";
+            out.what = "openness " + fixed(*h - *h0, 2) + " mm above rest (need " +
+                       fixed(kOpenVowelFraction * s, 2) + ")";
             return out;
         }
     }

@@ -147,12 +147,6 @@ LibraryEntry entry_from_json(const json& j, const std::string& where) {
 
 }  // namespace
 
-int viseme_index(std::string_view code) {
-    for (int i = 0; i < kVisemeCount; ++i)
-        if (kVisemeCodes[static_cast<std::size_t>(i)] == code) return i;
-    return -1;
-}
-
 int emotion_index(std::string_view name) {
     for (int i = 0; i < kEmotionCount; ++i)
         if (kEmotionNames[static_cast<std::size_t>(i)] == name) return i;

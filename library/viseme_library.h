@@ -23,20 +23,16 @@
 
 #include "rig/vocab/lip_dimensions.h"
 #include "rig/vocab/muscles.h"
+#include "speech/phonemes.h"
 
 namespace oris::library {
 
 inline constexpr int kLibraryFormatVersion = 1;
-inline constexpr int kVisemeCount = 56;
+// The visemes are the DECtalk phoneme codes of the phone table (speech/phonemes.h).
+using speech::kVisemeCount;
 inline constexpr int kEmotionCount = 6;
-
-//! DECtalk US-English phoneme codes 0..55 (MODEL.md 8.1); code 0 "_" is silence / pause.
-inline constexpr std::array<std::string_view, kVisemeCount> kVisemeCodes = {
-    "_",  "iy", "ih", "ey", "eh", "ae", "aa", "ay", "aw", "ah", "ao", "ow", "oy", "uh",
-    "uw", "rr", "yu", "ax", "ix", "ir", "er", "ar", "or", "ur", "w",  "y",  "r",  "ll",
-    "hx", "rx", "lx", "m",  "n",  "nx", "el", "dz", "en", "f",  "v",  "th", "dh", "s",
-    "z",  "sh", "zh", "p",  "b",  "t",  "d",  "k",  "g",  "dx", "tx", "q",  "ch", "jh"};
-
+using speech::kVisemeCodes;
+using speech::viseme_index;
 inline constexpr std::array<std::string_view, kEmotionCount> kEmotionNames = {
     "sadness", "fear", "contempt", "surprise", "happiness", "anger"};
 
@@ -64,8 +60,6 @@ struct VisemeLibrary {
     std::array<LibraryEntry, kEmotionCount> emotions{};
 };
 
-//! Index of a DECtalk code ("aa") or -1.
-int viseme_index(std::string_view code);
 //! Index of an emotion name or -1.
 int emotion_index(std::string_view name);
 

@@ -5,16 +5,12 @@
 #include <numbers>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/math.h"
 
 namespace oris::rig {
 namespace {
 
 constexpr double kHalfPi = std::numbers::pi / 2;
-
-double smoothstep(double e0, double e1, double x) {
-    const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-    return t * t * (3 - 2 * t);
-}
 
 // sin and cos by their Taylor series to degree 13/12: exact to 1e-13 for |x| <= 0.8 rad (the jaw
 // never turns more than 45 degrees), and several times faster than libm's in the per-vertex loop.

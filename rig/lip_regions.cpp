@@ -10,6 +10,7 @@
 #include <set>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/math.h"
 
 namespace oris::rig {
 namespace {
@@ -70,11 +71,6 @@ std::vector<int> shortest_path(const Mesh& mesh, const Adjacency& adj, int a, in
     for (int v = b; v != -1; v = prev[static_cast<std::size_t>(v)]) path.push_back(v);
     std::reverse(path.begin(), path.end());
     return path;
-}
-
-double smoothstep(double e0, double e1, double x) {
-    const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-    return t * t * (3 - 2 * t);
 }
 
 glm::dvec3 centroid(const Mesh& mesh, int f) {

@@ -8,6 +8,9 @@
 
 #include "rig/lip_regions.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/math.h"
+#include "rig/vocab/text.h"
+#include "rig/vocab/format.h"
 
 namespace oris::rig {
 namespace {
@@ -237,28 +240,11 @@ struct Surface {
     }
 };
 
-double smoothstep(double e0, double e1, double x) {
-    const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
-    return t * t * (3 - 2 * t);
-}
-
-std::string fmt(double v) {
-    std::ostringstream s;
-    s.precision(3);
-    s << std::fixed << v;
-    return s.str();
-}
-
 }  // namespace
 
 std::vector<int> read_vertex_loop(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path + ": cannot open lip-line file");
     std::vector<int> loop;
-    std::string line;
-    int line_no = 0;
-    while (std::getline(in, line)) {
-        ++line_no;
+    for_each_line(path, "cannot open lip-line file", [&](std::string line, int line_no) {
         const auto hash = line.find('#');
         if (hash != std::string::npos) line.erase(hash);
         std::istringstream ss(line);
@@ -276,7 +262,7 @@ std::vector<int> read_vertex_loop(const std::string& path) {
                                    ": expected a zero-based vertex index, got '" + tok + "'");
             loop.push_back(v);
         }
-    }
+    });
     if (loop.empty()) throw InvalidInput(path + ": no vertex indices");
     return loop;
 }
@@ -349,8 +335,8 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     {
         double worst = 0;
         for (const auto& r : map.residual) worst = std::max(worst, glm::length(r));
-        out.notes.push_back("template: " + fmt(mm_per_unit) + " mm per Waters unit; landmark residual "
-                            "before correction up to " + fmt(worst) + " mm");
+        out.notes.push_back("template: " + fixed(mm_per_unit, 3) + " mm per Waters unit; landmark residual "
+                            "before correction up to " + fixed(worst, 3) + " mm");
     }
 
     Surface skin{mesh, {}};
@@ -465,11 +451,11 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
         } else if (openness(0.0) > 0) {
             jaw.clamp[0] = kMostClosing;
         }
-        out.notes.push_back("jaw: closes the rest gap of " + fmt(openness(0.0)) + " mm at c = " +
-                            fmt(jaw.clamp[0]));
+        out.notes.push_back("jaw: closes the rest gap of " + fixed(openness(0.0), 3) + " mm at c = " +
+                            fixed(jaw.clamp[0], 3));
     }
-    out.notes.push_back("jaw: pivot " + fmt(glm::dot(jaw.pivot - oo.centre, fr.y)) + " mm above and " +
-                        fmt(-glm::dot(jaw.pivot - oo.centre, fr.z)) + " mm behind the lip centre; " +
+    out.notes.push_back("jaw: pivot " + fixed(glm::dot(jaw.pivot - oo.centre, fr.y), 3) + " mm above and " +
+                        fixed(-glm::dot(jaw.pivot - oo.centre, fr.z), 3) + " mm behind the lip centre; " +
                         std::to_string(jaw.weight_vertices.size()) + " weighted vertices");
 
     rig.id = options.id;

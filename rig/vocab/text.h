@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
+
+#include "rig/vocab/errors.h"
 
 namespace oris {
 
@@ -20,6 +23,22 @@ inline std::string to_lower_ascii(std::string_view text) {
 //! The extension with its dot, lower case: "clip.MP4" -> ".mp4"; "" when there is none.
 inline std::string lower_extension(const std::filesystem::path& path) {
     return to_lower_ascii(path.extension().string());
+}
+
+//! Calls `fn(line, number)` for every line of a text file (numbers from 1, the newline and a
+//! trailing '\r' removed). \throw oris::IoError "<path>: <cannot_open>" when it cannot be opened,
+//! "<path>: read failed" on a read error; whatever `fn` throws.
+template <class Fn>
+void for_each_line(const std::filesystem::path& path, std::string_view cannot_open, Fn&& fn) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": " + std::string(cannot_open));
+    std::string line;
+    int number = 0;
+    while (std::getline(in, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        fn(line, ++number);
+    }
+    if (in.bad()) throw IoError(path.string() + ": read failed");
 }
 
 }  // namespace oris

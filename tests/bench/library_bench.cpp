@@ -21,11 +21,11 @@ namespace {
 using namespace oris;
 
 // A 3 s utterance at 30 fps: 90 frames of every kind of viseme.
-library::PhonemeTimeline utterance() {
+speech::PhonemeTimeline utterance() {
     const char* codes[] = {"_", "hx", "ax", "ll", "ow", "w",  "rr", "lx", "d",
                            "_", "m",  "aa", "p",  "uw", "f",  "ah", "v",  "iy",
                            "b", "sh", "ae", "t",  "s",  "ey", "k",  "_"};
-    library::PhonemeTimeline t;
+    speech::PhonemeTimeline t;
     double at = 0;
     for (const char* c : codes) {
         const double d = c[0] == '_' ? 0.3 : 0.105;

@@ -8,11 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "capture/key_postures.h"
-#include "capture/transcript.h"
+#include "speech/labels.h"
 #include "clips.h"
 
 namespace oris::capture {
 namespace {
+
+using namespace oris::speech;  // transcripts, labels, the dictionary
 
 using test::data;
 
@@ -79,8 +81,8 @@ bool local_minimum_inside(const LipTrack& t, double start_s, double end_s) {
 
 TEST_F(Swwp2s, OpennessMinimaInBilabialAndRounding) {
     const auto& t = grid_track("swwp2s");
-    const auto phones = expand_to_phones(read_transcript(data() / "swwp2s.align"),
-                                         PronouncingDictionary::load(kDefaultDictionaryPath));
+    const auto phones = expand_to_phones(read_timed_labels(data() / "swwp2s.align"),
+                                         PronouncingDictionary::read(kDefaultDictionaryPath));
     auto phone = [&](const std::string& label, int nth) {
         for (const auto& p : phones)
             if (p.label == label && nth-- == 0) return p;
@@ -104,8 +106,8 @@ TEST_F(Swwp2s, OpennessMinimaInBilabialAndRounding) {
 
 TEST_F(Swwp2s, OpennessLargestInOpenVowels) {
     const auto& t = grid_track("swwp2s");
-    const auto phones = expand_to_phones(read_transcript(data() / "swwp2s.align"),
-                                         PronouncingDictionary::load(kDefaultDictionaryPath));
+    const auto phones = expand_to_phones(read_timed_labels(data() / "swwp2s.align"),
+                                         PronouncingDictionary::read(kDefaultDictionaryPath));
     int widest = -1;
     for (int i = 0; i < 75; ++i) {
         const double ts = t.frames[static_cast<std::size_t>(i)].time_s;

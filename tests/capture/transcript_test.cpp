@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include "capture/key_postures.h"
-#include "capture/transcript.h"
+#include "speech/labels.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::capture {
 namespace {
+
+using namespace oris::speech;  // transcripts, labels, the dictionary
 
 constexpr double kTimeTol = 1e-9;  // times are exact ratios
 const std::filesystem::path kData = std::filesystem::path(ORIS_TEST_DATA_DIR) / "capture";
@@ -25,7 +27,7 @@ std::filesystem::path write_temp(const std::string& name, const std::string& tex
 }
 
 TEST(Transcript, ReadsGridAlignInTicks) {
-    const auto t = read_transcript(kData / "swwp2s.align");
+    const auto t = read_timed_labels(kData / "swwp2s.align");
     ASSERT_EQ(t.size(), 8u);
     EXPECT_EQ(t[1].label, "set");
     EXPECT_NEAR(t[1].start_s, 0.49, kTimeTol);
@@ -35,7 +37,7 @@ TEST(Transcript, ReadsGridAlignInTicks) {
 
 TEST(Transcript, ReadsTsvInSeconds) {
     const auto p = write_temp("phones.tsv", "# comment\n0.0\t0.1\tsil\n0.1 0.25 P\n0.25\t0.4\tIY1\n");
-    const auto t = phones_as_given(read_transcript(p));
+    const auto t = phones_as_given(read_timed_labels(p));
     ASSERT_EQ(t.size(), 3u);
     EXPECT_EQ(t[1].label, "p");
     EXPECT_EQ(t[2].label, "iy");
@@ -45,23 +47,23 @@ TEST(Transcript, ReadsTsvInSeconds) {
 TEST(Transcript, BadLinesNameFileAndLine) {
     const auto p = write_temp("bad.tsv", "0.0 0.1 sil\n0.3 0.2 p\n");
     try {
-        read_transcript(p);
+        read_timed_labels(p);
         FAIL() << "expected InvalidInput";
     } catch (const InvalidInput& e) {
         EXPECT_NE(std::string(e.what()).find("bad.tsv:2"), std::string::npos) << e.what();
     }
-    EXPECT_THROW(read_transcript(write_temp("short.tsv", "0.0 sil\n")), InvalidInput);
-    EXPECT_THROW(read_transcript(kData / "no_such.align"), IoError);
-    EXPECT_THROW(phones_as_given(read_transcript(write_temp("w.tsv", "0 1 hello\n"))), InvalidInput);
+    EXPECT_THROW(read_timed_labels(write_temp("short.tsv", "0.0 sil\n")), InvalidInput);
+    EXPECT_THROW(read_timed_labels(kData / "no_such.align"), IoError);
+    EXPECT_THROW(phones_as_given(read_timed_labels(write_temp("w.tsv", "0 1 hello\n"))), InvalidInput);
 }
 
 TEST(Dictionary, ExpandsWordsWithSharedTimes) {
-    const auto dict = PronouncingDictionary::load(kDefaultDictionaryPath);
+    const auto dict = PronouncingDictionary::read(kDefaultDictionaryPath);
     EXPECT_GT(dict.size(), 100000u);
-    const auto with = dict.phones("WITH");
+    const auto with = dict.lookup("WITH", oris::speech::Stress::Drop);
     ASSERT_TRUE(with);
     EXPECT_EQ(*with, (std::vector<std::string>{"w", "ih", "dh"}));
-    const auto phones = expand_to_phones(read_transcript(kData / "swwp2s.align"), dict);
+    const auto phones = expand_to_phones(read_timed_labels(kData / "swwp2s.align"), dict);
     // sil, s eh t, w ay t, w ih dh, p iy, t uw, s uw n, sil
     ASSERT_EQ(phones.size(), 18u);
     EXPECT_EQ(phones[7].label, "w");

@@ -1,7 +1,5 @@
 add_executable(library_test
   viseme_library_test.cpp
-  phonemes_test.cpp
-  transcript_test.cpp
   starter_test.cpp
   animate_test.cpp)
 target_link_libraries(library_test PRIVATE oris::library GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)

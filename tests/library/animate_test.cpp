@@ -18,8 +18,8 @@ constexpr double kExactTol = 1e-12;
 
 int code(std::string_view c) { return viseme_index(c); }
 
-PhonemeTimeline timeline(const std::vector<std::pair<std::string, double>>& phones) {
-    PhonemeTimeline t;
+speech::PhonemeTimeline timeline(const std::vector<std::pair<std::string, double>>& phones) {
+    speech::PhonemeTimeline t;
     double at = 0;
     for (const auto& [c, d] : phones) {
         t.phones.push_back({at, at + d, code(c), c});
@@ -29,7 +29,7 @@ PhonemeTimeline timeline(const std::vector<std::pair<std::string, double>>& phon
 }
 
 // "m aa p uw f ah v ow b" between silences: every requirement, neighbours that fight it.
-PhonemeTimeline sentence() {
+speech::PhonemeTimeline sentence() {
     return timeline({{"_", 0.3},
                      {"m", 0.08},
                      {"aa", 0.2},
@@ -44,7 +44,7 @@ PhonemeTimeline sentence() {
                      {"_", 0.3}});
 }
 
-std::vector<double> key_times(const PhonemeTimeline& t) {
+std::vector<double> key_times(const speech::PhonemeTimeline& t) {
     std::vector<double> out;
     for (const auto& p : t.phones) out.push_back((p.start_s + p.end_s) / 2);
     return out;

@@ -1,11 +1,12 @@
-#include "cli/plot.h"
+#include "media/plot.h"
+#include "rig/vocab/format.h"
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 
-namespace oris::cli {
+namespace oris::media {
 namespace {
 
 constexpr int kGlyphW = 5, kGlyphH = 7, kAdvance = 6;
@@ -118,12 +119,6 @@ double nice_step(double range, int target_ticks) {
     return 10 * p;
 }
 
-std::string fmt(double v, int decimals) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.*f", decimals, v);
-    return b;
-}
-
 }  // namespace
 
 int text_width(const std::string& text, int scale) {
@@ -198,13 +193,13 @@ render::Image plot_lips(const std::vector<double>& times,
     // grid and axes
     for (double v = lo; v <= hi + 1e-9; v += ystep) {
         line(img, left, Y(v), right, Y(v), v == 0 ? grey : light);
-        const std::string s = fmt(v, ystep < 1 ? 1 : 0);
+        const std::string s = fixed(v, ystep < 1 ? 1 : 0);
         draw_text(img, left - 8 - text_width(s), Y(v) - 3, s, black);
     }
     const double tstep = nice_step(t1 - t0, 10);
     for (double t = std::ceil(t0 / tstep) * tstep; t <= t1 + 1e-9; t += tstep) {
         line(img, X(t), bottom, X(t), bottom + 4, black);
-        const std::string s = fmt(t, tstep < 0.1 ? 2 : 1);
+        const std::string s = fixed(t, tstep < 0.1 ? 2 : 1);
         draw_text(img, X(t) - text_width(s) / 2, bottom + 50, s, black);
     }
     line(img, left, top, left, bottom, black);
@@ -231,4 +226,4 @@ render::Image plot_lips(const std::vector<double>& times,
     return img;
 }
 
-}  // namespace oris::cli
+}  // namespace oris::media

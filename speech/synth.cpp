@@ -1,6 +1,6 @@
 // libespeak-ng synthesis with word and phoneme events (see speech_synth.h).
 
-#include "cli/speech_synth.h"
+#include "speech/synth.h"
 
 #include <espeak-ng/speak_lib.h>
 
@@ -8,11 +8,11 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "library/phonemes.h"
+#include "speech/phonemes.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 
-namespace oris::cli {
+namespace oris::speech {
 namespace {
 
 struct Collector {
@@ -124,8 +124,8 @@ std::string espeak_phonemes(const std::string& text, const std::string& voice) {
     return out;
 }
 
-library::PhonemeTimeline synthesis_timeline(const Synthesis& s) {
-    library::PhonemeTimeline t;
+PhonemeTimeline synthesis_timeline(const Synthesis& s) {
+    PhonemeTimeline t;
     const double end = s.duration_s();
     auto push = [&](double a, double b, int code, const std::string& label) {
         if (b <= a) return;
@@ -140,7 +140,7 @@ library::PhonemeTimeline synthesis_timeline(const Synthesis& s) {
         const double a = s.phones[i].start_s;
         const double b = i + 1 < s.phones.size() ? s.phones[i + 1].start_s : end;
         push(prev, a, 0, "_");  // leading silence before the first event
-        const auto code = library::map_phone(s.phones[i].name, library::PhoneSet::Espeak);
+        const auto code = map_phone(s.phones[i].name, PhoneSet::Espeak);
         push(a, b, code.value_or(0), s.phones[i].name);
         prev = std::max(prev, b);
     }
@@ -181,4 +181,4 @@ void write_wav(const std::filesystem::path& path,
         true);
 }
 
-}  // namespace oris::cli
+}  // namespace oris::speech

@@ -20,14 +20,14 @@
 #include <string>
 #include <vector>
 
-#include "capture/align.h"
-#include "capture/transcript.h"
+#include "speech/align.h"
+#include "speech/labels.h"
 #include "rig/vocab/errors.h"
 #include "support/run_oris.h"
 
 namespace fs = std::filesystem;
-using oris::capture::align_audio;
-using oris::capture::align_samples;
+using oris::speech::align_audio;
+using oris::speech::align_samples;
 
 namespace {
 
@@ -126,7 +126,7 @@ std::vector<EspeakPhone> espeak_as_arpabet(const nlohmann::json& say) {
     std::vector<EspeakPhone> out;
     for (const auto& e : say["espeak_phones"]) {
         const std::string name = e["name"];
-        const auto phones = oris::capture::espeak_to_arpabet(name);
+        const auto phones = oris::speech::espeak_to_arpabet(name);
         for (std::size_t k = 0; k < phones.size(); ++k)
             out.push_back({phones[k], name, k == 0 ? e["start_s"].get<double>() : -1.0});
     }
@@ -144,9 +144,9 @@ struct PhoneError {
 // every pair of the same class (vowel with vowel, consonant with consonant) that has an espeak
 // time.
 std::vector<PhoneError> phone_start_errors(const nlohmann::json& say,
-                                           const oris::capture::Alignment& a) {
+                                           const oris::speech::Alignment& a) {
     const auto esp = espeak_as_arpabet(say);
-    std::vector<oris::capture::TimedLabel> mine;
+    std::vector<oris::speech::TimedLabel> mine;
     for (const auto& p : a.phones)
         if (p.label != "sil") mine.push_back(p);
     auto vowel = [](const std::string& p) { return kVowels.count(p) > 0; };
@@ -286,7 +286,7 @@ TEST(Say, EveryWordOfTheTextIsSpokenInOrderAndTheMp4HasTheAudio) {
     const auto j = json_of(run_oris("say \"" + kSentence + "\" -o " + mp4.string() +
                                 " --transcript-out " + tsv.string() + " --fps 25 --width 160 "
                                 "--height 120 --emotion happiness:0.5 --json"));
-    const auto words = oris::capture::text_words(kSentence);
+    const auto words = oris::speech::text_words(kSentence);
     ASSERT_EQ(j["words"].size(), words.size());
     double last = 0;
     for (std::size_t i = 0; i < words.size(); ++i) {
@@ -303,7 +303,7 @@ TEST(Say, EveryWordOfTheTextIsSpokenInOrderAndTheMp4HasTheAudio) {
     const double audio = j["audio_s"];
     EXPECT_DOUBLE_EQ(j["transcript_s"].get<double>(), audio);
     // the transcript file ends where the audio does and its times never go back
-    const auto labels = oris::capture::read_transcript(tsv);
+    const auto labels = oris::speech::read_timed_labels(tsv);
     ASSERT_FALSE(labels.empty());
     EXPECT_NEAR(labels.back().end_s, audio, 1e-5);
     // the MP4: audio and video as long as the speech, within one 25 fps frame
@@ -319,7 +319,7 @@ TEST(Align, EspeakSpeechAgainstEspeaksOwnPhonemeEvents) {
         json_of(run_oris("say \"" + kSentence + "\" --wav-out " + wav.string() + " --json"));
     const auto a = align_audio(wav, kSentence);
     EXPECT_FALSE(a.low_confidence);
-    ASSERT_EQ(a.words.size(), oris::capture::text_words(kSentence).size());
+    ASSERT_EQ(a.words.size(), oris::speech::text_words(kSentence).size());
     const auto errors = phone_start_errors(s, a);
     const auto sum = summarise(errors);
     std::printf("espeak-ng alignment: %zu phone starts, mean error %.1f ms, max %.1f ms (%s)\n",
@@ -331,10 +331,10 @@ TEST(Align, EspeakSpeechAgainstEspeaksOwnPhonemeEvents) {
 
 TEST(Align, GridClipMatchesTheCorpusWordAlignment) {
     const auto a = align_audio(kData / "swwp2s.mpg", "set white with p two soon");
-    const auto ref = oris::capture::read_transcript(kData / "swwp2s.align");
-    std::vector<oris::capture::TimedLabel> words;
+    const auto ref = oris::speech::read_timed_labels(kData / "swwp2s.align");
+    std::vector<oris::speech::TimedLabel> words;
     for (const auto& r : ref)
-        if (!oris::capture::is_silence(r.label)) words.push_back(r);
+        if (!oris::speech::is_silence(r.label)) words.push_back(r);
     ASSERT_EQ(a.words.size(), words.size());
     for (std::size_t i = 0; i < words.size(); ++i) {
         EXPECT_EQ(a.words[i].label, words[i].label);
@@ -395,7 +395,7 @@ TEST(Align, BadInputGetsClearErrors) {
     } catch (const oris::InvalidInput& e) {
         EXPECT_NE(std::string(e.what()).find("not_audio.wav"), std::string::npos) << e.what();
     }
-    const std::vector<std::int16_t> silence(oris::capture::kAlignSampleRate, 0);
+    const std::vector<std::int16_t> silence(oris::speech::kAlignSampleRate, 0);
     EXPECT_THROW(align_samples(silence, std::string("hello")), oris::InvalidInput);
     EXPECT_THROW(align_samples({1, 2, 3}, std::string("hello")), oris::InvalidInput);
     try {
@@ -462,7 +462,7 @@ TEST(Align, EspeakSpeechOfHarvardSentences) {
             run_oris("say \"" + kHarvard[i] + "\" --wav-out " + wav.string() + " --json"));
         const auto a = align_audio(wav, kHarvard[i]);
         EXPECT_FALSE(a.low_confidence) << kHarvard[i];
-        ASSERT_EQ(a.words.size(), oris::capture::text_words(kHarvard[i]).size()) << kHarvard[i];
+        ASSERT_EQ(a.words.size(), oris::speech::text_words(kHarvard[i]).size()) << kHarvard[i];
         for (auto e : phone_start_errors(s, a)) {
             e.where = "\"" + kHarvard[i] + "\": " + e.where;
             all.push_back(e);
@@ -485,7 +485,7 @@ TEST(Align, EspeakPhonemesMapToTheDictionarysPhones) {
     // events, mapped with espeak_to_arpabet, give the dictionary's phones
     const TempDir dir("espeak-map");
     const auto dict =
-        oris::capture::PronouncingDictionary::load(oris::capture::kDefaultDictionaryPath);
+        oris::speech::PronouncingDictionary::read(oris::speech::kDefaultDictionaryPath);
     for (const std::string word : {"brown", "quick", "jumps", "seven", "people", "watch", "lazy",
                                    "judge", "thing", "measure", "yellow", "shoe", "fire", "boy",
                                    "house", "day", "good", "church", "zoo", "hat"}) {
@@ -493,12 +493,12 @@ TEST(Align, EspeakPhonemesMapToTheDictionarysPhones) {
                                         (dir / "w.wav").string() + " --json"));
         std::vector<std::string> mapped;
         for (const auto& p : espeak_as_arpabet(s)) mapped.push_back(p.phone);
-        const auto prons = dict.pronunciations(word);
+        const auto prons = dict.pronunciations(word, oris::speech::Stress::Drop);
         EXPECT_NE(std::find(prons.begin(), prons.end(), mapped), prons.end())
             << word << ": espeak gives " << testing::PrintToString(mapped);
     }
     // phoneme strings as espeak_TextToPhonemes writes them: stress marks and pauses skipped
-    using oris::capture::espeak_to_arpabet;
+    using oris::speech::espeak_to_arpabet;
     EXPECT_EQ(espeak_to_arpabet("kw'Ik"), (std::vector<std::string>{"k", "w", "ih", "k"}));
     EXPECT_EQ(espeak_to_arpabet("DI2; 'i:vnIN"),
               (std::vector<std::string>{"dh", "ih", "iy", "v", "n", "ih", "ng"}));
@@ -541,9 +541,9 @@ TEST(Align, G2pPronouncesAMadeUpWordWithEspeak) {
     for (const auto& p : k["phones"])
         if (p["phone"] != "sil") got.push_back(p["phone"]);
     const auto dict =
-        oris::capture::PronouncingDictionary::load(oris::capture::kDefaultDictionaryPath);
-    for (const auto& w : oris::capture::text_words(words)) {
-        const auto ph = dict.phones(w);
+        oris::speech::PronouncingDictionary::read(oris::speech::kDefaultDictionaryPath);
+    for (const auto& w : oris::speech::text_words(words)) {
+        const auto ph = dict.lookup(w, oris::speech::Stress::Drop);
         ASSERT_TRUE(ph) << w;
         want.insert(want.end(), ph->begin(), ph->end());
     }
@@ -560,7 +560,7 @@ TEST(Say, TheAnimationsFirstOpenVowelFallsInsideItsPhone) {
     std::vector<Interval> phones;
     const auto& ev = j["espeak_phones"];
     for (std::size_t i = 0; i < ev.size(); ++i) {
-        const auto arpa = oris::capture::espeak_to_arpabet(ev[i]["name"].get<std::string>());
+        const auto arpa = oris::speech::espeak_to_arpabet(ev[i]["name"].get<std::string>());
         const double end = i + 1 < ev.size() ? ev[i + 1]["start_s"].get<double>()
                                              : j["audio_s"].get<double>();
         if (!arpa.empty()) phones.push_back({ev[i]["start_s"].get<double>(), end, arpa.front()});

@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "library/transcript.h"
+#include "speech/transcript.h"
 
-namespace oris::cli {
+namespace oris::speech {
 
 struct SpeechOptions {
     std::string voice = "en-us";  //!< espeak-ng voice name
@@ -48,18 +48,18 @@ Synthesis synthesise(const std::string& text, const SpeechOptions& options = {})
 //! espeak-ng's own pronunciation of `text` (its dictionary, else its letter-to-sound rules) as
 //! phoneme mnemonics, as `espeak-ng -x` prints them ("k'wIk"); clauses are joined by spaces.
 //! Not thread-safe (see synthesise). Used by `oris align --g2p` through
-//! capture::espeak_to_arpabet.
+//! espeak_to_arpabet.
 //! \throw oris::InvalidInput for an unknown voice; oris::IoError when espeak-ng cannot start.
 std::string espeak_phonemes(const std::string& text, const std::string& voice = "en-us");
 
 //! The phoneme timeline of a synthesis: each phone lasts until the next one starts, the last
 //! until the end of the audio (so timeline.end_s() == duration_s()); espeak names mapped to
-//! DECtalk with library::map_phone(PhoneSet::Espeak), pauses and unknown marks to silence.
-library::PhonemeTimeline synthesis_timeline(const Synthesis& synthesis);
+//! DECtalk with map_phone(PhoneSet::Espeak), pauses and unknown marks to silence.
+PhonemeTimeline synthesis_timeline(const Synthesis& synthesis);
 
 //! Writes the samples as a 16-bit mono RIFF WAV, atomically. \throw oris::IoError
 void write_wav(const std::filesystem::path& path,
                const std::vector<std::int16_t>& samples,
                int sample_rate);
 
-}  // namespace oris::cli
+}  // namespace oris::speech

@@ -8,7 +8,7 @@
 
 #include "render/render.h"
 
-namespace oris::cli {
+namespace oris::media {
 
 struct PlotSeries {
     std::string name;  //!< legend text, e.g. "width mm"
@@ -40,4 +40,4 @@ void draw_text(render::Image& img,
 //! Width in pixels of text drawn at `scale`.
 int text_width(const std::string& text, int scale = 1);
 
-}  // namespace oris::cli
+}  // namespace oris::media

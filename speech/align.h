@@ -16,9 +16,9 @@
 #include <string_view>
 #include <vector>
 
-#include "capture/transcript.h"
+#include "speech/labels.h"
 
-namespace oris::capture {
+namespace oris::speech {
 
 //! Sample rate pocketsphinx's en-us model expects, Hz.
 inline constexpr int kAlignSampleRate = 16000;
@@ -106,4 +106,4 @@ Alignment align_audio(const std::filesystem::path& audio,
                       const std::optional<std::string>& text,
                       const AlignOptions& options = {});
 
-}  // namespace oris::capture
+}  // namespace oris::speech

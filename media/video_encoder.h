@@ -8,7 +8,7 @@
 
 #include "render/render.h"
 
-namespace oris::cli {
+namespace oris::media {
 
 class VideoEncoder {
 public:
@@ -34,4 +34,4 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace oris::cli
+}  // namespace oris::media

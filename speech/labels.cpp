@@ -1,4 +1,4 @@
-#include "capture/transcript.h"
+#include "speech/labels.h"
 
 #include <algorithm>
 #include <array>
@@ -10,7 +10,7 @@
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
 
-namespace oris::capture {
+namespace oris::speech {
 
 bool is_silence(const std::string& label) {
     const std::string l = to_lower_ascii(label);
@@ -28,7 +28,7 @@ bool is_arpabet(const std::string& label) {
     return std::find(kArpabetPhones.begin(), kArpabetPhones.end(), p) != kArpabetPhones.end();
 }
 
-std::vector<TimedLabel> read_transcript(const std::filesystem::path& path) {
+std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) throw IoError(path.string() + ": cannot read transcript");
     const bool align = path.extension() == ".align";
@@ -58,56 +58,6 @@ std::vector<TimedLabel> read_transcript(const std::filesystem::path& path) {
     return out;
 }
 
-PronouncingDictionary PronouncingDictionary::load(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path.string() + ": cannot read the pronouncing dictionary");
-    PronouncingDictionary d;
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        std::istringstream s(line);
-        std::string word, phone;
-        if (!(s >> word) || word.rfind(";;;", 0) == 0) continue;
-        // an alternate pronunciation "word(2)" is kept apart: phones() gives the first one
-        const auto paren = word.back() == ')' ? word.rfind('(') : std::string::npos;
-        std::vector<std::string> phones;
-        while (s >> phone) {
-            if (phone == "#") break;  // comment to the end of the line
-            if (!is_arpabet(phone))
-                throw InvalidInput(path.string() + ":" + std::to_string(number) + ": '" + phone + "' is not an ARPAbet phone");
-            phones.push_back(plain_phone(phone));
-        }
-        if (phones.empty())
-            throw InvalidInput(path.string() + ":" + std::to_string(number) + ": entry '" + word + "' has no phone");
-        if (paren != std::string::npos && paren > 0)
-            d.alternates_[to_lower_ascii(word.substr(0, paren))].push_back(std::move(phones));
-        else
-            d.words_.emplace(to_lower_ascii(word), std::move(phones));
-    }
-    if (d.words_.empty()) throw InvalidInput(path.string() + ": no dictionary entries");
-    return d;
-}
-
-std::optional<std::vector<std::string>> PronouncingDictionary::phones(const std::string& word) const {
-    const auto it = words_.find(to_lower_ascii(word));
-    if (it == words_.end()) return std::nullopt;
-    return it->second;
-}
-
-std::vector<std::vector<std::string>> PronouncingDictionary::pronunciations(
-    const std::string& word) const {
-    std::vector<std::vector<std::string>> out;
-    const auto key = to_lower_ascii(word);
-    const auto it = words_.find(key);
-    if (it == words_.end()) return out;
-    out.push_back(it->second);
-    if (const auto alt = alternates_.find(key); alt != alternates_.end())
-        for (const auto& p : alt->second)
-            if (std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
-    return out;
-}
-
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {
     std::vector<TimedLabel> out;
     for (const auto& w : words) {
@@ -115,7 +65,7 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
             out.push_back({w.start_s, w.end_s, "sil"});
             continue;
         }
-        const auto phones = dict.phones(w.label);
+        const auto phones = dict.lookup(w.label, Stress::Drop);
         if (!phones) {
             std::ostringstream s;
             s << "transcript: word '" << w.label << "' at " << w.start_s << " s is not in the pronouncing dictionary";
@@ -144,4 +94,4 @@ std::vector<TimedLabel> phones_as_given(const std::vector<TimedLabel>& labels) {
     return out;
 }
 
-}  // namespace oris::capture
+}  // namespace oris::speech

@@ -1,4 +1,4 @@
-#include "cli/video_encoder.h"
+#include "media/video_encoder.h"
 
 #include <string>
 #include <vector>
@@ -16,7 +16,7 @@ extern "C" {
 
 #include "rig/vocab/errors.h"
 
-namespace oris::cli {
+namespace oris::media {
 namespace {
 
 std::string av_error(int code) {
@@ -321,4 +321,4 @@ void VideoEncoder::finish() {
 
 int VideoEncoder::frames() const { return impl_->count; }
 
-}  // namespace oris::cli
+}  // namespace oris::media

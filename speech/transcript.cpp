@@ -1,4 +1,4 @@
-#include "library/transcript.h"
+#include "speech/transcript.h"
 
 #include <algorithm>
 #include <cctype>
@@ -8,12 +8,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "library/viseme_library.h"
+#include "speech/phonemes.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
+#include "rig/vocab/format.h"
 
-namespace oris::library {
+namespace oris::speech {
 namespace {
 
 using nlohmann::json;
@@ -570,12 +571,6 @@ std::vector<TimedWord> words_from_raw(const std::vector<Raw>& raws) {
     return w;
 }
 
-std::string fmt_time(double t) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.6f", t);
-    return b;
-}
-
 std::string code_label(int code) {
     return code == 0 ? "sil" : std::string(kVisemeCodes[static_cast<std::size_t>(code)]);
 }
@@ -793,14 +788,14 @@ std::string format_transcript(const PhonemeTimeline& tl, TranscriptFormat format
         case TranscriptFormat::Tsv:
             out << "# phones: dectalk\n# start_s\tend_s\tphoneme\n";
             for (const auto& p : tl.phones)
-                out << fmt_time(p.start_s) << '\t' << fmt_time(p.end_s) << '\t'
+                out << fixed(p.start_s, 6) << '\t' << fixed(p.end_s, 6) << '\t'
                     << code_label(p.code) << '\n';
             break;
         case TranscriptFormat::RhubarbTsv:
             for (const auto& p : tl.phones)
-                out << fmt_time(p.start_s) << '\t' << rhubarb_shape(p.code) << '\n';
+                out << fixed(p.start_s, 6) << '\t' << rhubarb_shape(p.code) << '\n';
             if (!tl.phones.empty() && tl.phones.back().end_s > tl.phones.back().start_s)
-                out << fmt_time(tl.phones.back().end_s) << "\tX\n";
+                out << fixed(tl.phones.back().end_s, 6) << "\tX\n";
             break;
         case TranscriptFormat::RhubarbJson: {
             ordered_json j;
@@ -840,25 +835,25 @@ std::string format_transcript(const PhonemeTimeline& tl, TranscriptFormat format
             out << "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n";
             if (shrt) {
                 out << "0\n"
-                    << fmt_time(end) << "\n<exists>\n1\n\"IntervalTier\"\n\"phones\"\n0\n"
-                    << fmt_time(end) << '\n'
+                    << fixed(end, 6) << "\n<exists>\n1\n\"IntervalTier\"\n\"phones\"\n0\n"
+                    << fixed(end, 6) << '\n'
                     << n << '\n';
                 for (const auto& p : tl.phones)
-                    out << fmt_time(p.start_s) << '\n'
-                        << fmt_time(p.end_s) << '\n'
+                    out << fixed(p.start_s, 6) << '\n'
+                        << fixed(p.end_s, 6) << '\n'
                         << q(p.code) << '\n';
             } else {
-                out << "xmin = 0 \nxmax = " << fmt_time(end)
+                out << "xmin = 0 \nxmax = " << fixed(end, 6)
                     << " \ntiers? <exists> \nsize = 1 \nitem []: \n"
                     << "    item [1]:\n        class = \"IntervalTier\" \n        name = "
                        "\"phones\" \n"
-                    << "        xmin = 0 \n        xmax = " << fmt_time(end) << " \n"
+                    << "        xmin = 0 \n        xmax = " << fixed(end, 6) << " \n"
                     << "        intervals: size = " << n << " \n";
                 for (std::size_t i = 0; i < n; ++i) {
                     const auto& p = tl.phones[i];
                     out << "        intervals [" << i + 1 << "]:\n"
-                        << "            xmin = " << fmt_time(p.start_s) << " \n"
-                        << "            xmax = " << fmt_time(p.end_s) << " \n"
+                        << "            xmin = " << fixed(p.start_s, 6) << " \n"
+                        << "            xmax = " << fixed(p.end_s, 6) << " \n"
                         << "            text = " << q(p.code) << " \n";
                 }
             }
@@ -880,4 +875,4 @@ void write_transcript(const std::filesystem::path& path,
     write_file_atomically(path, [&](std::ostream& o) { o << text; });
 }
 
-}  // namespace oris::library
+}  // namespace oris::speech

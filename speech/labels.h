@@ -1,25 +1,24 @@
 #pragma once
-//! \file Timed transcripts (GRID .align word files, plain `start end label` TSV) and their
-//! expansion from words to ARPAbet phones with the CMU pronouncing dictionary.
+//! \file Timed labels of capture transcripts (GRID .align word files, plain `start end label`
+//! TSV), ARPAbet phone names, and the expansion from words to ARPAbet phones with the CMU
+//! pronouncing dictionary.
 
 #include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
-namespace oris::capture {
+#include "speech/pronouncing_dictionary.h"
+
+namespace oris::speech {
 
 //! One timed label, seconds.
 struct TimedLabel {
     double start_s = 0, end_s = 0;
     std::string label;
 };
-
-//! The CMU dictionary in Debian's pocketsphinx-en-us.
-inline constexpr const char* kDefaultDictionaryPath = "/usr/share/pocketsphinx/model/en-us/cmudict-en-us.dict";
 
 //! Units of a GRID .align file: 1/1000 of a 25 fps video frame.
 inline constexpr double kAlignTicksPerSecond = 25000.0;
@@ -29,7 +28,7 @@ inline constexpr double kAlignTicksPerSecond = 25000.0;
 //! seconds. Labels are lowercased. \throw oris::IoError when the file cannot be read;
 //! oris::InvalidInput naming file and line for a malformed line, end < start, or times that go
 //! backwards.
-std::vector<TimedLabel> read_transcript(const std::filesystem::path& path);
+std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path);
 
 //! True for the silence labels of GRID, TIMIT and Sphinx alignments: sil, sp, pau, h#, #.
 bool is_silence(const std::string& label);
@@ -47,24 +46,6 @@ bool is_arpabet(const std::string& label);
 //! Lowercase ARPAbet without the stress digit ("AH0" -> "ah").
 std::string plain_phone(const std::string& phone);
 
-//! The CMU pronouncing dictionary: word -> phones (lowercase, stress digits dropped). phones()
-//! gives the first pronunciation; pronunciations() all of them (`word(2)`, ... in file order).
-class PronouncingDictionary {
-public:
-    //! \throw oris::IoError when the file cannot be read; oris::InvalidInput naming the line of
-    //! an entry with no phone or an unknown phone.
-    static PronouncingDictionary load(const std::filesystem::path& path);
-    //! Phones of a word, case-insensitive; empty when the word is not in the dictionary.
-    std::optional<std::vector<std::string>> phones(const std::string& word) const;
-    //! Every pronunciation of a word, the first one first; empty when it is not in the dictionary.
-    std::vector<std::vector<std::string>> pronunciations(const std::string& word) const;
-    std::size_t size() const { return words_.size(); }
-
-private:
-    std::unordered_map<std::string, std::vector<std::string>> words_;
-    std::unordered_map<std::string, std::vector<std::vector<std::string>>> alternates_;
-};
-
 //! Expands words into phones: each word's interval is shared equally among its phones (the
 //! dictionary gives no timing within a word); silences stay, labelled "sil".
 //! \throw oris::InvalidInput naming the word (and its time) when it is not in the dictionary.
@@ -74,4 +55,4 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
 //! \throw oris::InvalidInput naming the label that is not a phone.
 std::vector<TimedLabel> phones_as_given(const std::vector<TimedLabel>& labels);
 
-}  // namespace oris::capture
+}  // namespace oris::speech

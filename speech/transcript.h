@@ -4,17 +4,17 @@
 //! GRID .align and a plain `start end phoneme` TSV; word-level transcripts are expanded with a
 //! CMU pronouncing dictionary, each word's time shared out over its phones.
 //!
-//! Times are seconds. Every phone carries its DECtalk code (library::kVisemeCodes index).
+//! Times are seconds. Every phone carries its DECtalk code (kVisemeCodes index).
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "library/phonemes.h"
-#include "library/pronouncing_dictionary.h"
+#include "speech/phonemes.h"
+#include "speech/pronouncing_dictionary.h"
 
-namespace oris::library {
+namespace oris::speech {
 
 struct TimedPhone {
     double start_s = 0;
@@ -97,4 +97,4 @@ PhonemeTimeline expand_words(const std::vector<TimedWord>& words,
                              const PronouncingDictionary& dict,
                              const std::string& name);
 
-}  // namespace oris::library
+}  // namespace oris::speech

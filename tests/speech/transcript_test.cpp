@@ -1,4 +1,4 @@
-#include "library/transcript.h"
+#include "speech/transcript.h"
 
 #include <unistd.h>
 
@@ -10,7 +10,7 @@
 #include "library/viseme_library.h"
 #include "rig/vocab/errors.h"
 
-namespace oris::library {
+namespace oris::speech {
 namespace {
 
 namespace fs = std::filesystem;
@@ -294,4 +294,4 @@ TEST(Transcript, SilenceOnly) {
 }
 
 }  // namespace
-}  // namespace oris::library
+}  // namespace oris::speech

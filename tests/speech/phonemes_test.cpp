@@ -1,4 +1,4 @@
-#include "library/phonemes.h"
+#include "speech/phonemes.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include "library/viseme_library.h"
 #include "rig/vocab/errors.h"
 
-namespace oris::library {
+namespace oris::speech {
 namespace {
 
 int code(std::string_view c) {
@@ -203,4 +203,4 @@ TEST(Phonemes, MetaVisemes) {
 }
 
 }  // namespace
-}  // namespace oris::library
+}  // namespace oris::speech

@@ -4,7 +4,7 @@
 // pronunciation each phone belongs to. The text becomes a JSGF grammar: the words in order, each
 // a choice of its pronunciations, with optional sil between words.
 
-#include "capture/align.h"
+#include "speech/align.h"
 
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
@@ -28,7 +28,7 @@
 #include "rig/vocab/text.h"
 
 
-namespace oris::capture {
+namespace oris::speech {
 namespace {
 
 namespace fs = std::filesystem;
@@ -293,10 +293,10 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
     if (text) {
         words = text_words(*text);
         if (words.empty()) throw InvalidInput("--text: no words to align");
-        const auto dict = PronouncingDictionary::load(options.dictionary);
+        const auto dict = PronouncingDictionary::read(options.dictionary);
         std::string missing;
         for (const auto& w : words) {
-            auto p = dict.pronunciations(w);
+            auto p = dict.pronunciations(w, Stress::Drop);
             if (!options.alternate_pronunciations && p.size() > 1) p.resize(1);
             if (p.empty() && options.letter_to_sound) {
                 auto guess = options.letter_to_sound(w);
@@ -477,4 +477,4 @@ Alignment align_audio(const fs::path& audio,
     }
 }
 
-}  // namespace oris::capture
+}  // namespace oris::speech

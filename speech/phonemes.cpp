@@ -1,14 +1,13 @@
-#include "library/phonemes.h"
+#include "speech/phonemes.h"
 
 #include <algorithm>
 #include <cctype>
 #include <utility>
 
-#include "library/viseme_library.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
 
-namespace oris::library {
+namespace oris::speech {
 namespace {
 
 
@@ -289,6 +288,12 @@ std::optional<int> espeak_exact(std::string_view name) {
 
 }  // namespace
 
+int viseme_index(std::string_view code) {
+    for (int i = 0; i < kVisemeCount; ++i)
+        if (kVisemeCodes[static_cast<std::size_t>(i)] == code) return i;
+    return -1;
+}
+
 PhoneSet parse_phone_set(std::string_view name) {
     const std::string l = to_lower_ascii(name);
     if (l == "arpabet" || l == "cmu") return PhoneSet::Arpabet;
@@ -469,4 +474,4 @@ std::vector<int> meta_visemes(std::span<const int> codes) {
     return out;
 }
 
-}  // namespace oris::library
+}  // namespace oris::speech

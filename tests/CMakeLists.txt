@@ -35,5 +35,7 @@ target_compile_definitions(cli_test PRIVATE ORIS_BINARY="$<TARGET_FILE:oris>" OR
 add_dependencies(cli_test oris)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
 
-# Layering rules (STYLE.md 1), checked mechanically.
+# The layering of README "Layout", checked mechanically on includes and build files; the
+# self-test plants one violation of each rule in a scratch tree and expects it refused.
 add_test(NAME layering_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_selftest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_selftest.sh ${PROJECT_SOURCE_DIR})

@@ -260,4 +260,13 @@ TrackFit fit_track(const LipModel& model, const LipTrack& track, const TrackFitO
     return out;
 }
 
+void require_fitted(const TrackFit& fit, const std::string& where) {
+    if (fit.fitted > 0) return;
+    throw InvalidInput(where + ": no frame could be fitted (" + std::to_string(fit.skipped) +
+                       " skipped" +
+                       (fit.frames.empty() ? ", the track has no frames"
+                                           : ": " + fit.frames.front().skipped) +
+                       ")");
+}
+
 }  // namespace oris::fit

@@ -91,4 +91,9 @@ FrameTarget frame_target(const LipModel& model,
 //! no video size, mouth points outside the video).
 TrackFit fit_track(const LipModel& model, const LipTrack& track, const TrackFitOptions& options);
 
+//! A track fit is of use only when at least one frame was fitted.
+//! \throw oris::InvalidInput "<where>: no frame could be fitted (n skipped: <first reason>)"
+//!        (", the track has no frames" for an empty track) when none was.
+void require_fitted(const TrackFit& fit, const std::string& where);
+
 }  // namespace oris::fit

@@ -13,33 +13,44 @@
 
 namespace oris::render {
 
-void write_png(const std::filesystem::path& path, const Image& image) {
+std::vector<std::uint8_t> encode_png(const Image& image) {
     if (image.width <= 0 || image.height <= 0 ||
         image.rgb.size() != static_cast<std::size_t>(image.width) *
                                 static_cast<std::size_t>(image.height) * 3)
-        throw InvalidInput(path.string() + ": image is " + std::to_string(image.width) + "x" +
+        throw InvalidInput("image is " + std::to_string(image.width) + "x" +
                            std::to_string(image.height) + " with " +
                            std::to_string(image.rgb.size()) + " bytes, expected width*height*3");
 
-    // Encode to memory first: the simplified API reports errors as return values (no longjmp
-    // across C++ frames), and the file is only touched once the whole PNG exists.
+    // The simplified API reports errors as return values (no longjmp across C++ frames).
     png_image png{};
     png.version = PNG_IMAGE_VERSION;
     png.width = static_cast<png_uint_32>(image.width);
     png.height = static_cast<png_uint_32>(image.height);
     png.format = PNG_FORMAT_RGB;
     png.flags = PNG_IMAGE_FLAG_FAST;  // animation frames: speed over a few percent of size
-    std::vector<unsigned char> encoded(PNG_IMAGE_PNG_SIZE_MAX(png));
+    std::vector<std::uint8_t> encoded(PNG_IMAGE_PNG_SIZE_MAX(png));
     png_alloc_size_t size = encoded.size();
     const png_int_32 row_stride = static_cast<png_int_32>(image.width) * 3;
     if (png_image_write_to_memory(&png, encoded.data(), &size, 0, image.rgb.data(), row_stride,
                                   nullptr) == 0) {
         const std::string message = png.message;
         png_image_free(&png);
-        throw IoError(path.string() + ": PNG encoding failed: " + message);
+        throw IoError("PNG encoding failed: " + message);
     }
     encoded.resize(size);
+    return encoded;
+}
 
+void write_png(const std::filesystem::path& path, const Image& image) {
+    // Encode to memory first: the file is only touched once the whole PNG exists.
+    std::vector<std::uint8_t> encoded;
+    try {
+        encoded = encode_png(image);
+    } catch (const InvalidInput& e) {
+        throw InvalidInput(path.string() + ": " + e.what());
+    } catch (const IoError& e) {
+        throw IoError(path.string() + ": " + e.what());
+    }
     write_file_atomically(
         path,
         [&](std::ostream& out) {

@@ -82,6 +82,11 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+//! The PNG file of an image, in memory.
+//! \throw oris::InvalidInput when the image's size and bytes disagree; oris::IoError when
+//! encoding fails.
+std::vector<std::uint8_t> encode_png(const Image& image);
+
 //! Writes a PNG atomically. \throw oris::IoError naming the path.
 void write_png(const std::filesystem::path& path, const Image& image);
 

@@ -1,0 +1,60 @@
+#pragma once
+//! \file A viseme library built from viseme targets (`oris fit --targets`): each DECtalk code
+//! covered by a target label gets the speech contractions fitted to that target on this rig,
+//! with its targets and provenance; the codes no target covers stay at rest or keep the entry of
+//! a base library.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fit/fit_pose.h"
+#include "fit/fit_track.h"
+#include "fit/viseme_targets.h"
+#include "library/viseme_library.h"
+#include "rig/rig_io.h"
+
+namespace oris::author {
+
+//! A library whose entries fill the visemes no target covers (and keep its emotions).
+struct BaseLibrary {
+    library::VisemeLibrary library;
+    std::string name;  //!< its file, for the notes
+};
+
+struct BuildOptions {
+    fit::TargetUnit unit = fit::TargetUnit::Normalised;  //!< which of the targets' values to fit
+    double tolerance_mm = 0.5;  //!< a residual beyond this is reported out of reach
+    std::optional<BaseLibrary> base;
+};
+
+//! One viseme fitted to a target.
+struct FittedViseme {
+    std::string code;   //!< DECtalk code
+    std::string label;  //!< the target's phone label
+    double max_residual_mm = 0;
+    int iterations = 0;
+    bool symmetric = true;
+    std::vector<fit::DimensionMiss> out_of_reach;  //!< worst first
+};
+
+struct BuildReport {
+    library::VisemeLibrary library;    //!< for the rig; the caller writes it
+    std::vector<FittedViseme> fitted;  //!< in DECtalk code order
+    std::vector<std::string> uncovered;  //!< codes no target covers, in code order
+    std::vector<std::string> unmapped;   //!< target labels that are no phone of the targets' set
+    std::vector<std::string> notes;      //!< what was ignored or replaced, and why
+    double worst_residual_mm = 0;        //!< over the fitted visemes
+};
+
+//! Builds a library for `face` from `targets` (read from `targets_name`, which prefixes every
+//! error). Labels mapping to the same code keep the best-sampled target. Normalised targets are
+//! denormalised on this rig (X = X0 + s d, docs/model.md 0.3).
+//! \throw oris::InvalidInput naming the file and target: an unknown phone set, a target without
+//! the chosen unit's values, a target impossible on this face, a failed fit.
+BuildReport build_library(const rig::RiggedFace& face,
+                          const fit::VisemeTargets& targets,
+                          const std::string& targets_name,
+                          const BuildOptions& options);
+
+}  // namespace oris::author

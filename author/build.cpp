@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <map>
 
-#include "author/detail/observed.h"
-#include "fit/lip_model.h"
-#include "rig/deform.h"
+#include "author/detail/face_entries.h"
 #include "rig/vocab/errors.h"
 #include "speech/phonemes.h"
 
@@ -17,8 +15,8 @@ BuildReport build_library(const rig::RiggedFace& face,
                           const fit::VisemeTargets& targets,
                           const std::string& targets_name,
                           const BuildOptions& options) {
-    const rig::Deformer deformer(face.rig, face.mesh);
-    const auto model = fit::make_lip_model(deformer);
+    const detail::FaceModel here(face);
+    const auto& model = here.model;
     speech::PhoneSet set;
     try {
         set = speech::parse_phone_set(targets.phone_set);

@@ -5,9 +5,7 @@
 #include <algorithm>
 #include <memory>
 
-#include "author/detail/observed.h"
-#include "fit/lip_model.h"
-#include "rig/deform.h"
+#include "author/detail/face_entries.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
 
@@ -17,11 +15,12 @@ RefitReport refit_library(const library::VisemeLibrary& lib,
                           const std::string& library_name,
                           const rig::RiggedFace& face,
                           const RefitOptions& options) {
-    const rig::Deformer deformer(face.rig, face.mesh);
-    const auto model = fit::make_lip_model(deformer);
-    std::unique_ptr<rig::Deformer> source_deformer;
+    std::unique_ptr<rig::Deformer> source_deformer;  // poses entries without targets
     if (options.source)
-        source_deformer = std::make_unique<rig::Deformer>(options.source->rig, options.source->mesh);
+        source_deformer =
+            std::make_unique<rig::Deformer>(options.source->rig, options.source->mesh);
+    const detail::FaceModel here(face);
+    const auto& model = here.model;
     RefitReport report;
     report.tolerance_mm =
         options.tolerance_mm ? *options.tolerance_mm
@@ -47,7 +46,8 @@ RefitReport refit_library(const library::VisemeLibrary& lib,
             return;
         }
         // Emotions keep their expression muscles (ids 12-25) and refit the speech ones on top.
-        const auto m = viseme ? model : fit::with_fixed_actuators(model, deformer, e.contractions);
+        const auto m =
+            viseme ? model : fit::with_fixed_actuators(model, here.deformer, e.contractions);
         Activations a = e.contractions;  // warm start from the source contractions
         const auto r = fit::transfer_pose(m, *normalised, fo, a);
         if (!r.usable)
@@ -68,14 +68,7 @@ RefitReport refit_library(const library::VisemeLibrary& lib,
         report.worst_residual_mm = std::max(report.worst_residual_mm, r.max_residual_mm());
         if (!r.out_of_reach.empty()) report.out_of_reach.push_back({name, r.out_of_reach});
     };
-    for (int v = 0; v < library::kVisemeCount; ++v)
-        refit_entry(out.visemes[static_cast<std::size_t>(v)],
-                    std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]),
-                    true);
-    for (int k = 0; k < library::kEmotionCount; ++k)
-        refit_entry(out.emotions[static_cast<std::size_t>(k)],
-                    std::string(library::kEmotionNames[static_cast<std::size_t>(k)]),
-                    false);
+    detail::for_each_entry(out, refit_entry);
     return report;
 }
 

@@ -29,13 +29,13 @@ struct RefitMiss {
 };
 
 struct RefitReport {
-    library::VisemeLibrary library;  //!< for the rig; the caller writes it
     int refitted = 0;
     std::vector<std::string> carried;  //!< entries carried over by contractions (no targets)
     std::vector<RefitMiss> out_of_reach;  //!< visemes first, each in library order
     double tolerance_mm = 0;              //!< as applied
     double worst_residual_mm = 0;
     double fit_time_ms = 0;  //!< summed over the refits
+    library::VisemeLibrary library;  //!< for the rig; the caller writes it
 };
 
 //! Refits `lib` (read from `library_name`, which names it in errors and in the provenance of a

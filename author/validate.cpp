@@ -6,10 +6,8 @@
 #include <cmath>
 #include <optional>
 
-#include "author/detail/observed.h"
+#include "author/detail/face_entries.h"
 #include "fit/fit_pose.h"
-#include "fit/lip_model.h"
-#include "rig/deform.h"
 #include "rig/measure.h"
 
 namespace oris::author {
@@ -17,8 +15,7 @@ namespace oris::author {
 Validation validate_library(const library::VisemeLibrary& lib,
                             const rig::RiggedFace& face,
                             double tolerance_mm) {
-    const rig::Deformer deformer(face.rig, face.mesh);
-    const auto model = fit::make_lip_model(deformer);
+    const detail::FaceModel here(face);
     Validation out;
     out.tolerance_mm = tolerance_mm;
     std::vector<glm::dvec3> posed;
@@ -29,7 +26,7 @@ Validation validate_library(const library::VisemeLibrary& lib,
         v.contractions = e.contractions;
         std::optional<LipDimensions> target;
         if (e.target_normalised && detail::any_observed(*e.target_normalised))
-            target = fit::denormalise(*e.target_normalised, model);
+            target = fit::denormalise(*e.target_normalised, here.model);
         else if (e.target_mm && detail::any_observed(*e.target_mm) && lib.rig_id == face.rig.id)
             target = e.target_mm;
         if (!target) {
@@ -39,7 +36,7 @@ Validation validate_library(const library::VisemeLibrary& lib,
             out.verdicts.push_back(v);
             return;
         }
-        deformer.pose(e.contractions, posed);
+        here.deformer.pose(e.contractions, posed);
         v.achieved = rig::measure_lips(face.rig, posed, face.mesh.positions);
         v.target = *target;
         v.checked = true;
@@ -57,19 +54,13 @@ Validation validate_library(const library::VisemeLibrary& lib,
         }
         out.verdicts.push_back(v);
     };
-    for (int i = 0; i < library::kVisemeCount; ++i)
-        check(lib.visemes[static_cast<std::size_t>(i)],
-              std::string(library::kVisemeCodes[static_cast<std::size_t>(i)]),
-              true);
-    for (int i = 0; i < library::kEmotionCount; ++i)
-        check(lib.emotions[static_cast<std::size_t>(i)],
-              std::string(library::kEmotionNames[static_cast<std::size_t>(i)]),
-              false);
+    detail::for_each_entry(lib, check);
     // Worst first; unchecked entries last.
-    std::stable_sort(out.verdicts.begin(), out.verdicts.end(), [](const Verdict& a, const Verdict& b) {
-        if (a.checked != b.checked) return a.checked;
-        return a.worst_mm > b.worst_mm;
-    });
+    std::stable_sort(
+        out.verdicts.begin(), out.verdicts.end(), [](const Verdict& a, const Verdict& b) {
+            if (a.checked != b.checked) return a.checked;
+            return a.worst_mm > b.worst_mm;
+        });
     for (const auto& v : out.verdicts) {
         if (!v.checked) continue;
         ++out.checked;

@@ -35,7 +35,8 @@ std::string dim_name(LipDim d) { return std::string(kLipDimNames[static_cast<std
 
 ordered_json misses_json(const std::vector<fit::DimensionMiss>& misses) {
     ordered_json a = ordered_json::array();
-    for (const auto& m : misses) a.push_back({{"dim", dim_name(m.dim)}, {"residual_mm", m.residual_mm}});
+    for (const auto& m : misses)
+        a.push_back({{"dim", dim_name(m.dim)}, {"residual_mm", m.residual_mm}});
     return a;
 }
 
@@ -342,7 +343,8 @@ void add_validate_command(CLI::App& app, Report& report) {
             {"all_pass", validation.failed == 0},
             {"report", o->html.empty() ? ordered_json(nullptr) : ordered_json(o->html)},
             {"entries", entries}};
-        if (validation.failed > 0) report.exit_code = 3;  // validation failed: a result, not an error
+        if (validation.failed > 0)
+            report.exit_code = 3;  // validation failed: a result, not an error
     });
 }
 

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "author/build.h"
 #include "fit/fit_support.h"
 #include "fit/lip_model.h"
@@ -78,6 +80,13 @@ inline const BuildReport& built(const std::string& name) {
         it = cache.emplace(name, build_library(rigged(name), posed_targets(name), "posed.json", {}))
                  .first;
     return it->second;
+}
+
+//! The author tests run on each bundled face (instantiated once, in build_test.cpp).
+class AuthorTest : public ::testing::TestWithParam<std::string> {};
+
+inline std::string face_param_name(const ::testing::TestParamInfo<std::string>& info) {
+    return info.param;
 }
 
 }  // namespace oris::author::test

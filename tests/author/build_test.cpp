@@ -10,18 +10,11 @@
 #include "author_support.h"
 #include "rig/vocab/errors.h"
 
-namespace oris::author {
+namespace oris::author::test {
 namespace {
 
-using test::built;
-using test::covered_codes;
-using test::kFitToleranceMm;
-using test::posed_targets;
-using test::rigged;
 
-class BuildTest : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(BuildTest, EveryCoveredVisemeIsFittedWithinTolerance) {
+TEST_P(AuthorTest, EveryCoveredVisemeIsFittedWithinTolerance) {
     const auto& b = built(GetParam());
     ASSERT_EQ(b.fitted.size(), covered_codes().size());
     EXPECT_EQ(b.uncovered.size(), library::kVisemeCount - covered_codes().size());
@@ -47,7 +40,7 @@ TEST_P(BuildTest, EveryCoveredVisemeIsFittedWithinTolerance) {
     }));
 }
 
-TEST_P(BuildTest, RoundTripValidatesWithinTolerance) {
+TEST_P(AuthorTest, RoundTripValidatesWithinTolerance) {
     const auto& b = built(GetParam());
     const auto v = validate_library(b.library, rigged(GetParam()), kFitToleranceMm);
     EXPECT_EQ(v.checked, static_cast<int>(covered_codes().size()));
@@ -60,7 +53,7 @@ TEST_P(BuildTest, RoundTripValidatesWithinTolerance) {
         }
 }
 
-TEST_P(BuildTest, UncoveredVisemesAreAtRestWithoutABase) {
+TEST_P(AuthorTest, UncoveredVisemesAreAtRestWithoutABase) {
     const auto& b = built(GetParam());
     for (const auto& code : b.uncovered) {
         const auto& e = b.library.visemes[static_cast<std::size_t>(library::viseme_index(code))];
@@ -69,7 +62,7 @@ TEST_P(BuildTest, UncoveredVisemesAreAtRestWithoutABase) {
     }
 }
 
-TEST_P(BuildTest, ABaseFillsTheUncoveredVisemesAndKeepsItsEmotions) {
+TEST_P(AuthorTest, ABaseFillsTheUncoveredVisemesAndKeepsItsEmotions) {
     library::VisemeLibrary base;
     base.rig_id = "another";
     base.visemes[static_cast<std::size_t>(library::viseme_index("p"))].contractions[1] = 0.4;
@@ -86,7 +79,7 @@ TEST_P(BuildTest, ABaseFillsTheUncoveredVisemesAndKeepsItsEmotions) {
               std::string::npos);
 }
 
-TEST_P(BuildTest, LabelsOfOneCodeKeepTheBestSampledTargetAndUnknownLabelsAreNoted) {
+TEST_P(AuthorTest, LabelsOfOneCodeKeepTheBestSampledTargetAndUnknownLabelsAreNoted) {
     auto t = posed_targets(GetParam());
     auto again = t.targets.front();  // same code, more samples, other dimensions
     again.samples = 5;
@@ -106,7 +99,7 @@ TEST_P(BuildTest, LabelsOfOneCodeKeepTheBestSampledTargetAndUnknownLabelsAreNote
     EXPECT_EQ(e.provenance->samples, 5);
 }
 
-TEST_P(BuildTest, BadTargetsAreErrorsNamingTheFileAndTarget) {
+TEST_P(AuthorTest, BadTargetsAreErrorsNamingTheFileAndTarget) {
     auto t = posed_targets(GetParam());
     t.phone_set = "klingon";
     EXPECT_THROW(
@@ -137,9 +130,9 @@ TEST_P(BuildTest, BadTargetsAreErrorsNamingTheFileAndTarget) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledFaces,
-                         BuildTest,
+                         AuthorTest,
                          ::testing::ValuesIn(oris::test::face_names()),
-                         [](const auto& p) { return p.param; });
+                         face_param_name);
 
 }  // namespace
-}  // namespace oris::author
+}  // namespace oris::author::test

@@ -8,17 +8,11 @@
 #include "author/validate.h"
 #include "author_support.h"
 
-namespace oris::author {
+namespace oris::author::test {
 namespace {
 
-using test::built;
-using test::covered_codes;
-using test::kFitToleranceMm;
-using test::rigged;
 
-class RefitValidateTest : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(RefitValidateTest, RefittingOntoTheSameRigReproducesTheLipDimensions) {
+TEST_P(AuthorTest, RefittingOntoTheSameRigReproducesTheLipDimensions) {
     const auto& b = built(GetParam());
     const auto& model = fit::test::model(GetParam());
     RefitOptions o;
@@ -32,8 +26,10 @@ TEST_P(RefitValidateTest, RefittingOntoTheSameRigReproducesTheLipDimensions) {
     EXPECT_LE(r.worst_residual_mm, kFitToleranceMm);
     for (const auto& code : covered_codes()) {
         const auto i = static_cast<std::size_t>(library::viseme_index(code));
-        const auto before = fit::lip_dimensions(model, fit::speech_params(b.library.visemes[i].contractions));
-        const auto after = fit::lip_dimensions(model, fit::speech_params(r.library.visemes[i].contractions));
+        const auto before =
+            fit::lip_dimensions(model, fit::speech_params(b.library.visemes[i].contractions));
+        const auto after =
+            fit::lip_dimensions(model, fit::speech_params(r.library.visemes[i].contractions));
         for (int d = 0; d < kLipDimCount; ++d) {
             const auto dim = static_cast<LipDim>(d);
             if (!before[dim]) continue;
@@ -46,13 +42,13 @@ TEST_P(RefitValidateTest, RefittingOntoTheSameRigReproducesTheLipDimensions) {
     }
 }
 
-TEST_P(RefitValidateTest, TheDefaultToleranceIsTheRigsBudget) {
+TEST_P(AuthorTest, TheDefaultToleranceIsTheRigsBudget) {
     const auto& model = fit::test::model(GetParam());
     const auto r = refit_library(built(GetParam()).library, "built.json", rigged(GetParam()), {});
     EXPECT_EQ(r.tolerance_mm, std::max(1.0, 0.05 * *model.neutral[LipDim::Width]));
 }
 
-TEST_P(RefitValidateTest, AnEntryWhoseContractionsChangedFailsAndComesFirst) {
+TEST_P(AuthorTest, AnEntryWhoseContractionsChangedFailsAndComesFirst) {
     auto lib = built(GetParam()).library;
     auto& changed = lib.visemes[static_cast<std::size_t>(library::viseme_index("aa"))];
     changed.contractions[0] += 0.3;  // open the jaw further than the targets say
@@ -69,7 +65,7 @@ TEST_P(RefitValidateTest, AnEntryWhoseContractionsChangedFailsAndComesFirst) {
     EXPECT_EQ(worst.contractions[0], changed.contractions[0]);
 }
 
-TEST_P(RefitValidateTest, VerdictsAreWorstFirstWithTheUncheckedLast) {
+TEST_P(AuthorTest, VerdictsAreWorstFirstWithTheUncheckedLast) {
     const auto v = validate_library(built(GetParam()).library, rigged(GetParam()), kFitToleranceMm);
     ASSERT_EQ(v.verdicts.size(),
               static_cast<std::size_t>(library::kVisemeCount + library::kEmotionCount));
@@ -87,7 +83,7 @@ TEST_P(RefitValidateTest, VerdictsAreWorstFirstWithTheUncheckedLast) {
         }
 }
 
-TEST_P(RefitValidateTest, MillimetreTargetsCountOnlyOnTheirOwnRig) {
+TEST_P(AuthorTest, MillimetreTargetsCountOnlyOnTheirOwnRig) {
     auto lib = built(GetParam()).library;
     for (auto& e : lib.visemes) e.target_normalised.reset();
     EXPECT_EQ(validate_library(lib, rigged(GetParam()), kFitToleranceMm).checked,
@@ -101,10 +97,5 @@ TEST_P(RefitValidateTest, MillimetreTargetsCountOnlyOnTheirOwnRig) {
         }
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledFaces,
-                         RefitValidateTest,
-                         ::testing::ValuesIn(oris::test::face_names()),
-                         [](const auto& p) { return p.param; });
-
 }  // namespace
-}  // namespace oris::author
+}  // namespace oris::author::test

@@ -11,12 +11,9 @@
 #include "author/validate.h"
 #include "author_support.h"
 
-namespace oris::author {
+namespace oris::author::test {
 namespace {
 
-using test::built;
-using test::kFitToleranceMm;
-using test::rigged;
 
 constexpr int kWidth = 80, kHeight = 60;  // small renders: the test is about the page
 
@@ -78,18 +75,16 @@ TEST(Base64, Rfc4648Vectors) {
     EXPECT_EQ(decode_base64(base64(all)), all);
 }
 
-class ReportTest : public ::testing::TestWithParam<std::string> {
-protected:
-    std::string page() const {
-        auto lib = built(GetParam()).library;
-        lib.visemes[static_cast<std::size_t>(library::viseme_index("aa"))].contractions[0] += 0.3;
-        const auto v = validate_library(lib, rigged(GetParam()), kFitToleranceMm);
-        return validation_report_html(v, "lib<&>.json", rigged(GetParam()), kWidth, kHeight);
-    }
-};
+//! The report of the library built on `face` with viseme aa's jaw opened too far.
+std::string page(const std::string& face) {
+    auto lib = built(face).library;
+    lib.visemes[static_cast<std::size_t>(library::viseme_index("aa"))].contractions[0] += 0.3;
+    const auto v = validate_library(lib, rigged(face), kFitToleranceMm);
+    return validation_report_html(v, "lib<&>.json", rigged(face), kWidth, kHeight);
+}
 
-TEST_P(ReportTest, OneEntryPerLibraryEntryWithValidPngs) {
-    const std::string p = page();
+TEST_P(AuthorTest, OneEntryPerLibraryEntryWithValidPngs) {
+    const std::string p = page(GetParam());
     constexpr std::size_t kEntries = library::kVisemeCount + library::kEmotionCount;
     EXPECT_EQ(count(p, "<div class=entry>"), kEntries);
     EXPECT_EQ(count(p, " (viseme): "), static_cast<std::size_t>(library::kVisemeCount));
@@ -115,12 +110,9 @@ TEST_P(ReportTest, OneEntryPerLibraryEntryWithValidPngs) {
     EXPECT_EQ(images, 2 * kEntries);  // front and profile
 }
 
-TEST_P(ReportTest, TheSameInputsGiveTheSameBytes) { EXPECT_EQ(page(), page()); }
-
-INSTANTIATE_TEST_SUITE_P(BundledFaces,
-                         ReportTest,
-                         ::testing::ValuesIn(oris::test::face_names()),
-                         [](const auto& p) { return p.param; });
+TEST_P(AuthorTest, TheSameInputsGiveTheSameBytes) {
+    EXPECT_EQ(page(GetParam()), page(GetParam()));
+}
 
 }  // namespace
-}  // namespace oris::author
+}  // namespace oris::author::test

@@ -12,7 +12,7 @@ add_executable(oris
   cmd_animate.cpp
   cmd_speech.cpp)
 target_link_libraries(oris PRIVATE
-  oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media
+  oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media oris::produce
   oris::trackio CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
 target_compile_options(oris PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 target_compile_definitions(oris PRIVATE ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

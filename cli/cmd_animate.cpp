@@ -1,22 +1,16 @@
 // oris animate: a timed transcript (+ emotion) through the viseme library to contraction curves,
 // meshes, a rendered H.264 MP4 with the audio muxed in, and a lip-trajectory plot.
 
-#include <cmath>
-#include <cstdio>
-#include <sstream>
+#include <filesystem>
 
 #include "cli/common.h"
-#include "media/plot.h"
 #include "cli/registry.h"
-#include "media/video_encoder.h"
 #include "library/animate.h"
-#include "library/starter.h"
-#include "speech/transcript.h"
 #include "library/viseme_library.h"
-#include "rig/measure.h"
-#include "rig/vocab/atomic_file.h"
+#include "produce/animate_to_video.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "speech/transcript.h"
 
 namespace oris::cli {
 void add_animate_command(CLI::App& app, Report& report) {
@@ -115,127 +109,38 @@ void add_animate_command(CLI::App& app, Report& report) {
         const auto lib = library::read_library(o->library);
         const auto face = rig::load_rigged_face(o->rig);
         const auto timeline = speech::read_transcript(o->transcript, to);
-        ao.limits = library::rig_limits(face.rig);
-        const auto frames = library::animate(timeline, lib, mood, ao);
-        const rig::Deformer deformer(face.rig, face.mesh);
-
-        std::vector<std::string> written;
-        std::vector<glm::dvec3> posed;
-        std::vector<LipDimensions> dims(frames.size());
-        std::unique_ptr<render::Renderer> renderer;
-        std::unique_ptr<media::VideoEncoder> video;
-        fs::path video_tmp;
+        produce::AnimateOutputs out;
         if (!o->out.empty()) {
-            video_tmp = fs::path(o->out);
-            video_tmp.replace_extension(".tmp" + fs::path(o->out).extension().string());
-            renderer =
-                std::make_unique<render::Renderer>(o->width, o->height);  // one for all frames
-            std::optional<fs::path> audio;
-            if (!o->audio.empty()) audio = o->audio;
-            video = std::make_unique<media::VideoEncoder>(video_tmp, o->width, o->height, o->fps, audio);
+            out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}};
+            if (!o->audio.empty()) out.video->audio = produce::AudioTrack{o->audio, {}, 0};
         }
-        if (!o->meshes.empty()) fs::create_directories(o->meshes);
-        try {
-            for (std::size_t i = 0; i < frames.size(); ++i) {
-                deformer.pose(frames[i].contractions, posed);
-                dims[i] = rig::measure_lips(face.rig, posed, face.mesh.positions);
-                if (video) video->add(media::render_face(*renderer, face, posed, view, false));
-                if (!o->meshes.empty()) {
-                    char name[32];
-                    std::snprintf(name, sizeof name, "frame_%05zu.obj", i);
-                    rig::write_mesh(fs::path(o->meshes) / name, face.mesh, posed);
-                }
-            }
-            if (video) {
-                video->finish();
-                video.reset();
-                std::error_code ec;
-                fs::rename(video_tmp, o->out, ec);
-                if (ec) throw IoError(o->out + ": cannot rename temporary file: " + ec.message());
-                written.push_back(o->out);
-            }
-        } catch (...) {
-            video.reset();
-            std::error_code ignored;
-            if (!video_tmp.empty()) fs::remove(video_tmp, ignored);
-            throw;
-        }
-        if (!o->meshes.empty()) written.push_back(o->meshes);
+        out.curves = o->curves;
+        out.curve_columns = produce::CurveColumns::ContractionsAndLipDimensions;
+        out.meshes = o->meshes;
+        out.plot = o->plot;
+        out.plot_title = "lip trajectory: " + fs::path(o->transcript).filename().string() + " (" +
+                         o->mode + ")";
+        const auto r = produce::animate_to_video(timeline, lib, face, mood, ao, out);
 
-        if (!o->curves.empty()) {
-            write_file_atomically(o->curves, [&](std::ostream& out) {
-                out << "time_s";
-                for (auto n : kActuatorNames) out << ',' << n;
-                for (auto n : kLipDimNames) out << ',' << n << "_mm";
-                out << '\n';
-                for (std::size_t i = 0; i < frames.size(); ++i) {
-                    out << general(frames[i].time_s);
-                    for (int p = 0; p < kActuatorCount; ++p)
-                        out << ',' << general(frames[i].contractions[p]);
-                    for (int d = 0; d < kLipDimCount; ++d) {
-                        const auto& v = dims[i].mm[static_cast<std::size_t>(d)];
-                        out << ',';
-                        if (v && std::isfinite(*v)) out << general(*v);
-                    }
-                    out << '\n';
-                }
-            });
-            written.push_back(o->curves);
-        }
-        if (!o->plot.empty()) {
-            std::vector<double> times;
-            media::PlotSeries w{"width mm", {40, 90, 200}, {}}, h{"openness mm", {210, 50, 40}, {}};
-            for (std::size_t i = 0; i < frames.size(); ++i) {
-                times.push_back(frames[i].time_s);
-                w.values.push_back(dims[i][LipDim::Width].value_or(NAN));
-                h.values.push_back(dims[i][LipDim::Openness].value_or(NAN));
-            }
-            std::vector<media::PlotLabel> labels;
-            for (const auto& p : timeline.phones)
-                labels.push_back(
-                    {p.start_s,
-                     p.end_s,
-                     p.code == 0
-                         ? std::string("_")
-                         : std::string(library::kVisemeCodes[static_cast<std::size_t>(p.code)])});
-            const std::string title =
-                "lip trajectory: " + fs::path(o->transcript).filename().string() + " (" + o->mode +
-                ")";
-            const auto img = media::plot_lips(times, {w, h}, labels, title);
-            render::write_png(o->plot, img);
-            written.push_back(o->plot);
-        }
-
-        // the closures the animation made, for the report
-        double worst_closure = -INFINITY;
-        for (const auto& p : timeline.phones) {
-            if (!library::is_closure_code(p.code) || p.code == library::viseme_index("f") ||
-                p.code == library::viseme_index("v"))
-                continue;
-            const double t = (p.start_s + p.end_s) / 2;
-            const auto i =
-                std::min(frames.size() - 1, static_cast<std::size_t>(std::lround(t * o->fps)));
-            worst_closure = std::max(worst_closure, dims[i][LipDim::Openness].value_or(NAN));
-        }
-        nlohmann::ordered_json outputs = written;
+        nlohmann::ordered_json outputs = r.written;
         report.summary = {{"command", "animate"},
-                          {"frames", frames.size()},
+                          {"frames", r.frames},
                           {"fps", o->fps},
-                          {"duration_s", static_cast<double>(frames.size()) / o->fps},
+                          {"duration_s", static_cast<double>(r.frames) / o->fps},
                           {"transcript_s", timeline.end_s()},
                           {"phones", timeline.phones.size()},
                           {"mode", o->mode},
                           {"outputs", outputs}};
-        if (std::isfinite(worst_closure))
-            report.summary["max_bilabial_openness_mm"] = worst_closure;
+        if (r.max_bilabial_openness_mm)
+            report.summary["max_bilabial_openness_mm"] = *r.max_bilabial_openness_mm;
         if (lib.rig_id != face.rig.id)
             report.lines.push_back("note: the library was made for rig '" + lib.rig_id +
                                    "', animating '" + face.rig.id + "'");
-        report.lines.push_back(std::to_string(frames.size()) + " frames at " + general(o->fps) +
+        report.lines.push_back(std::to_string(r.frames) + " frames at " + general(o->fps) +
                                " fps (" + general(timeline.end_s()) + " s, " +
                                std::to_string(timeline.phones.size()) + " phones, mode " + o->mode +
                                ")");
-        for (const auto& w : written) report.lines.push_back("wrote " + w);
+        for (const auto& w : r.written) report.lines.push_back("wrote " + w);
     });
 }
 

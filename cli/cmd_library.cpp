@@ -4,65 +4,42 @@
 #include <cstdio>
 
 #include "cli/common.h"
-#include "media/plot.h"
 #include "cli/registry.h"
-#include "library/posture.h"
 #include "library/animate.h"
-#include "library/lip_checks.h"
+#include "library/check.h"
+#include "library/posture.h"
 #include "library/starter.h"
 #include "library/viseme_library.h"
-#include "rig/measure.h"
+#include "produce/pose.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
 
 namespace oris::cli {
 namespace {
 
-constexpr const char* kRequirementNames[] = {
-    "none", "closed", "teeth tuck", "rounded", "rounded and protruded", "open"};
-
-//! Poses every viseme of `lib` on the face and checks its lips; adds a JSON row per viseme.
-int check_library(const library::VisemeLibrary& lib,
-                  const rig::RiggedFace& face,
+// The library check as a JSON row per viseme and a text line per viseme that has a requirement.
+void check_report(const library::LibraryCheck& check,
                   nlohmann::ordered_json& rows,
                   std::vector<std::string>& lines) {
-    const rig::Deformer deformer(face.rig, face.mesh);
-    const auto rest = rig::measure_lips(face.rig, face.mesh.positions, face.mesh.positions);
-    std::vector<glm::dvec3> posed;
-    int failures = 0;
-    for (int v = 0; v < library::kVisemeCount; ++v) {
-        deformer.pose(lib.visemes[static_cast<std::size_t>(v)].contractions, posed);
-        const auto mm = rig::measure_lips(face.rig, posed, face.mesh.positions);
-        const auto req = library::lip_requirement(v);
-        const auto c = library::check_lips(req, mm, rest, face.rig.face_scale_mm);
-        const std::string code(library::kVisemeCodes[static_cast<std::size_t>(v)]);
-        nlohmann::ordered_json dims = nlohmann::ordered_json::object();
-        for (int i = 0; i < kLipDimCount; ++i)
-            dims[std::string(kLipDimNames[static_cast<std::size_t>(i)]) + "_mm"] =
-                *mm.mm[static_cast<std::size_t>(i)];
-        rows[code] = {{"requirement", kRequirementNames[static_cast<int>(req)]},
-                      {"pass", c.pass},
-                      {"check", c.what},
-                      {"lips", dims}};
-        if (req != library::LipRequirement::None) {
+    for (const auto& v : check.visemes) {
+        const std::string code(library::kVisemeCodes[static_cast<std::size_t>(v.code)]);
+        const std::string requirement(library::requirement_name(v.requirement));
+        rows[code] = {{"requirement", requirement},
+                      {"pass", v.check.pass},
+                      {"check", v.check.what},
+                      {"lips", lip_mm_json(v.mm)}};
+        if (v.requirement != library::LipRequirement::None) {
             char b[160];
             std::snprintf(b,
                           sizeof b,
                           "  %-3s %-22s %-4s %s",
                           code.c_str(),
-                          kRequirementNames[static_cast<int>(req)],
-                          c.pass ? "ok" : "FAIL",
-                          c.what.c_str());
+                          requirement.c_str(),
+                          v.check.pass ? "ok" : "FAIL",
+                          v.check.what.c_str());
             lines.push_back(b);
         }
-        failures += c.pass ? 0 : 1;
     }
-    return failures;
-}
-
-void label_tile(render::Image& img, const std::string& text) {
-    const unsigned char white[3] = {250, 250, 250};
-    media::draw_text(img, 8, 8, text, white, 3);
 }
 
 }  // namespace
@@ -93,9 +70,7 @@ void add_library_command(CLI::App& app, Report& report) {
         const rig::Deformer deformer(face.rig, face.mesh);
         const auto lib = library::starter_library(deformer);
         library::write_library(so->out, lib);
-        nlohmann::ordered_json rows = nlohmann::ordered_json::object();
-        std::vector<std::string> lines;
-        const int failures = check_library(lib, face, rows, lines);
+        const int failures = library::check_library(lib, face).failures;
         report.summary = {{"command", "library starter"},
                           {"output", so->out},
                           {"rig", face.rig.id},
@@ -123,9 +98,11 @@ void add_library_command(CLI::App& app, Report& report) {
     check->callback([co, &report] {
         const auto lib = library::read_library(co->library);
         const auto face = rig::load_rigged_face(co->rig);
+        const auto checked = library::check_library(lib, face);
+        const int failures = checked.failures;
         nlohmann::ordered_json rows = nlohmann::ordered_json::object();
         std::vector<std::string> lines;
-        const int failures = check_library(lib, face, rows, lines);
+        check_report(checked, rows, lines);
         report.summary = {{"command", "library check"},
                           {"library", co->library},
                           {"rig", face.rig.id},
@@ -177,23 +154,13 @@ void add_library_command(CLI::App& app, Report& report) {
         const auto lib = library::read_library(po->library);
         const auto face = rig::load_rigged_face(po->rig);
         const Activations a = library::posture(lib, face.rig, code, mood, po->speech_weight);
-        const rig::Deformer deformer(face.rig, face.mesh);
-        const auto posed = deformer.pose(a);
-        if (ext == ".png") {
-            render::Renderer renderer(po->width, po->height);
-            render::write_png(po->out, media::render_face(renderer, face, posed, view, false));
-        } else {
-            rig::write_mesh(po->out, face.mesh, posed);
-        }
-        nlohmann::ordered_json set = nlohmann::ordered_json::object();
-        for (int i = 0; i < kActuatorCount; ++i)
-            if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
+        const auto lips = produce::write_pose(face, a, po->out, {view, false, po->width, po->height});
         report.summary = {
             {"command", "library pose"},
             {"output", po->out},
             {"viseme", std::string(library::kVisemeCodes[static_cast<std::size_t>(code)])},
-            {"contractions", set},
-            {"lips", lip_json(face.rig, posed, face.mesh.positions)}};
+            {"contractions", contractions_json(a)},
+            {"lips", lip_json(lips, face.rig.face_scale_mm)}};
         report.lines.push_back("wrote " + po->out);
     });
 
@@ -225,32 +192,19 @@ void add_library_command(CLI::App& app, Report& report) {
             so2->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(so2->emotion);
         const auto lib = library::read_library(so2->library);
         const auto face = rig::load_rigged_face(so2->rig);
-        const rig::Deformer deformer(face.rig, face.mesh);
-        render::Renderer renderer(so2->size, so2->size);
-        std::vector<render::Image> tiles;
-        std::vector<glm::dvec3> posed;
-        if (so2->what == "visemes") {
-            for (int v = 0; v < library::kVisemeCount; ++v) {
-                deformer.pose(library::posture(lib, face.rig, v, mood, 1.0), posed);
-                tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
-                label_tile(tiles.back(),
-                           std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]));
-            }
-        } else {
-            for (int e = 0; e < library::kEmotionCount; ++e) {
-                deformer.pose(lib.emotions[static_cast<std::size_t>(e)].contractions, posed);
-                tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
-                label_tile(tiles.back(),
-                           std::string(library::kEmotionNames[static_cast<std::size_t>(e)]));
-            }
-        }
-        const int columns = so2->what == "emotions" ? std::min(so2->columns, 3) : so2->columns;
-        render::write_png(so2->out, media::contact_sheet(tiles, columns));
+        const auto sheet_image = produce::library_sheet(
+            lib,
+            face,
+            so2->what == "visemes" ? produce::SheetContent::Visemes : produce::SheetContent::Emotions,
+            mood,
+            so2->size,
+            so2->columns);
+        render::write_png(so2->out, sheet_image.image);
         report.summary = {{"command", "library sheet"},
                           {"output", so2->out},
                           {"what", so2->what},
-                          {"tiles", tiles.size()}};
-        report.lines.push_back("wrote " + so2->out + " (" + std::to_string(tiles.size()) + " " +
+                          {"tiles", sheet_image.tiles}};
+        report.lines.push_back("wrote " + so2->out + " (" + std::to_string(sheet_image.tiles) + " " +
                                so2->what + ")");
     });
 }

@@ -1,25 +1,23 @@
 // oris pose / oris measure: pose a rigged face, write a mesh or an image, print lip dimensions.
 
-#include <algorithm>
-#include <sstream>
+#include <string>
 
 #include "cli/common.h"
-#include "library/posture.h"
 #include "cli/registry.h"
-#include "rig/measure.h"
+#include "library/posture.h"
+#include "produce/pose.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
 
 namespace oris::cli {
 namespace {
 
 std::string dims_text(const nlohmann::ordered_json& lips) {
-    std::ostringstream s;
-    s.setf(std::ios::fixed);
-    s.precision(2);
+    std::string s;
     for (auto it = lips["mm"].begin(); it != lips["mm"].end(); ++it)
-        s << "  " << it.key() << " = " << it.value().get<double>() << '\n';
-    return s.str();
+        s += "  " + it.key() + " = " + fixed(it.value().get<double>(), 2) + '\n';
+    return s;
 }
 
 }  // namespace
@@ -58,26 +56,16 @@ void add_pose_command(CLI::App& app, Report& report) {
             const int code = parse_viseme(o->viseme);
             const auto mood = o->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(o->emotion);
             a = library::posture(library::read_library(o->library), face.rig, code, mood, o->speech_weight);
-            const Activations extra = parse_set(o->set, face.rig);
-            for (int i = 0; i < kActuatorCount; ++i)
-                if (extra[i] != 0) a[i] = extra[i];
+            a = produce::set_on_top(a, parse_set(o->set, face.rig));
         } else {
             if (!o->viseme.empty() || !o->emotion.empty())
                 throw InvalidInput("--viseme and --emotion need --library");
             a = parse_set(o->set, face.rig);
         }
-        const rig::Deformer deformer(face.rig, face.mesh);
-        const auto posed = deformer.pose(a);
-        if (image) {
-            render::Renderer renderer(o->width, o->height);
-            render::write_png(o->out, media::render_face(renderer, face, posed, view, o->show_muscles));
-        } else {
-            rig::write_mesh(o->out, face.mesh, posed);
-        }
-        const auto lips = lip_json(face.rig, posed, face.mesh.positions);
-        nlohmann::ordered_json set = nlohmann::ordered_json::object();
-        for (int i = 0; i < kActuatorCount; ++i)
-            if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
+        const auto lips = lip_json(
+            produce::write_pose(face, a, o->out, {view, o->show_muscles, o->width, o->height}),
+            face.rig.face_scale_mm);
+        const auto set = contractions_json(a);
         report.summary = {{"command", "pose"}, {"output", o->out}, {"contractions", set}, {"lips", lips}};
         report.lines.push_back("wrote " + o->out);
         report.lines.push_back(dims_text(lips));
@@ -95,9 +83,7 @@ void add_measure_command(CLI::App& app, Report& report) {
     cmd->callback([o, &report] {
         const auto face = rig::load_rigged_face(o->rig);
         const Activations a = parse_set(o->set, face.rig);
-        const rig::Deformer deformer(face.rig, face.mesh);
-        const auto posed = deformer.pose(a);
-        const auto lips = lip_json(face.rig, posed, face.mesh.positions);
+        const auto lips = lip_json(produce::measure_pose(face, a), face.rig.face_scale_mm);
         report.summary = {{"command", "measure"}, {"rig", o->rig}, {"lips", lips}};
         report.lines.push_back("lip dimensions of " + face.rig.id + " (mm):");
         report.lines.push_back(dims_text(lips));

@@ -10,12 +10,10 @@
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "speech/synth.h"
-#include "media/video_encoder.h"
 #include "library/animate.h"
-#include "library/starter.h"
+#include "produce/animate_to_video.h"
 #include "speech/transcript.h"
 #include "library/viseme_library.h"
-#include "rig/measure.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
@@ -52,73 +50,27 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
                     "CSV of the animation's per-frame lip dimensions (time_s, <dimension>_mm)");
 }
 
-// Animates `timeline` with the library; writes the MP4 (audio muxed) through a temporary file
-// when `out` is not empty, and the per-frame lip dimensions to a.curves when given. Returns the
-// number of frames.
-std::size_t animate_to_mp4(const speech::PhonemeTimeline& timeline,
-                           const AnimateArgs& a,
-                           const fs::path& audio,
-                           const fs::path& out) {
+// The animation of `say` and `sync`: the MP4 (with `audio`) when `out` is not empty, the
+// per-frame lip dimensions to a.curves when given.
+produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
+                                      const AnimateArgs& a,
+                                      std::optional<produce::AudioTrack> audio,
+                                      const fs::path& out) {
     const auto view = render::parse_view(a.view);
     const library::EmotionTrack mood =
         a.emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(a.emotion);
     const fs::path rig_path =
         a.rig.empty() ? samples_dir() / "makehuman" / "rig.json" : fs::path(a.rig);
     const auto face = rig::load_rigged_face(rig_path);
-    const rig::Deformer deformer(face.rig, face.mesh);
-    const auto lib = a.library.empty() ? library::starter_library(deformer)
-                                       : library::read_library(a.library);
+    const auto lib = produce::library_or_starter(a.library, face);
     library::AnimateOptions ao;
     ao.fps = a.fps;
-    ao.limits = library::rig_limits(face.rig);
-    const auto frames = library::animate(timeline, lib, mood, ao);
-
-    std::vector<LipDimensions> dims;
-    std::vector<glm::dvec3> posed;
-    if (!out.empty()) {
-        fs::path tmp = out;
-        tmp.replace_extension(".tmp" + out.extension().string());
-        try {
-            render::Renderer renderer(a.width, a.height);
-            media::VideoEncoder video(tmp, a.width, a.height, a.fps, audio);
-            for (const auto& f : frames) {
-                deformer.pose(f.contractions, posed);
-                if (!a.curves.empty())
-                    dims.push_back(rig::measure_lips(face.rig, posed, face.mesh.positions));
-                video.add(media::render_face(renderer, face, posed, view, false));
-            }
-            video.finish();
-        } catch (...) {
-            std::error_code ignored;
-            fs::remove(tmp, ignored);
-            throw;
-        }
-        std::error_code ec;
-        fs::rename(tmp, out, ec);
-        if (ec) throw IoError(out.string() + ": cannot rename temporary file: " + ec.message());
-    } else if (!a.curves.empty()) {
-        for (const auto& f : frames) {
-            deformer.pose(f.contractions, posed);
-            dims.push_back(rig::measure_lips(face.rig, posed, face.mesh.positions));
-        }
-    }
-    if (!a.curves.empty()) {
-        write_file_atomically(a.curves, [&](std::ostream& o) {
-            o << "time_s";
-            for (auto n : kLipDimNames) o << ',' << n << "_mm";
-            o << '\n';
-            for (std::size_t i = 0; i < frames.size(); ++i) {
-                o << general(frames[i].time_s);
-                for (int d = 0; d < kLipDimCount; ++d) {
-                    const auto& v = dims[i].mm[static_cast<std::size_t>(d)];
-                    o << ',';
-                    if (v && std::isfinite(*v)) o << general(*v);
-                }
-                o << '\n';
-            }
-        });
-    }
-    return frames.size();
+    produce::AnimateOutputs outputs;
+    if (!out.empty())
+        outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio)};
+    outputs.curves = a.curves;
+    outputs.curve_columns = produce::CurveColumns::LipDimensions;
+    return produce::animate_to_video(timeline, lib, face, mood, ao, outputs);
 }
 
 // An alignment as a PhonemeTimeline (DECtalk codes) covering the whole audio.
@@ -246,26 +198,13 @@ void add_say_command(CLI::App& app, Report& report) {
             written.push_back(o->transcript_out);
         }
         std::size_t frames = 0;
-        if (!o->out.empty()) {
-            // the audio goes to the encoder as a WAV next to the output, removed afterwards
-            fs::path wav = o->out;
-            wav.replace_extension(".say.tmp.wav");
-            speech::write_wav(wav, syn.samples, syn.sample_rate);
-            try {
-                frames = animate_to_mp4(timeline, o->anim, wav, o->out);
-            } catch (...) {
-                std::error_code ignored;
-                fs::remove(wav, ignored);
-                throw;
-            }
-            std::error_code ignored;
-            fs::remove(wav, ignored);
-            written.push_back(o->out);
-        } else if (!o->anim.curves.empty()) {
-            frames = animate_to_mp4(timeline, o->anim, {}, {});
+        if (!o->out.empty() || !o->anim.curves.empty()) {
+            std::optional<produce::AudioTrack> audio;
+            if (!o->out.empty()) audio = produce::AudioTrack{{}, syn.samples, syn.sample_rate};
+            const auto r = animate_to_mp4(timeline, o->anim, std::move(audio), o->out);
+            frames = r.frames;
+            written.insert(written.end(), r.written.begin(), r.written.end());
         }
-        if (!o->anim.curves.empty()) written.push_back(o->anim.curves);
-
         nlohmann::ordered_json words = nlohmann::ordered_json::array();
         for (const auto& w : syn.words) {
             nlohmann::ordered_json ph = nlohmann::ordered_json::array();
@@ -362,10 +301,10 @@ void add_sync_command(CLI::App& app, Report& report) {
             written.push_back(o->transcript_out);
         }
         const auto timeline = alignment_timeline(a);
-        const auto frames = animate_to_mp4(timeline, o->anim, o->audio, o->out);
-        written.push_back(o->out);
-        if (!o->anim.curves.empty()) written.push_back(o->anim.curves);
-        report.summary = {{"command", "sync"}, {"audio", o->audio}, {"frames", frames}};
+        const auto r =
+            animate_to_mp4(timeline, o->anim, produce::AudioTrack{o->audio, {}, 0}, o->out);
+        written.insert(written.end(), r.written.begin(), r.written.end());
+        report.summary = {{"command", "sync"}, {"audio", o->audio}, {"frames", r.frames}};
         const auto aj = alignment_json(a);
         for (const auto& [k, v] : aj.items()) report.summary[k] = v;
         report.summary["outputs"] = written;

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "rig/measure.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
 
 #ifndef ORIS_SOURCE_DIR
 #define ORIS_SOURCE_DIR "."
@@ -46,27 +46,35 @@ Activations parse_set(const std::string& spec, const rig::Rig& rig) {
             throw InvalidInput("--set: " + name + ": '" + value + "' is not a number");
         const auto r = rig.clamp(id->value);
         if (v < r[0] || v > r[1]) {
-            std::ostringstream m;
-            m << "--set: " << name << "=" << value << " is out of range [" << r[0] << ", " << r[1] << "]";
-            throw InvalidInput(m.str());
+            throw InvalidInput("--set: " + name + "=" + value + " is out of range [" + general(r[0]) +
+                               ", " + general(r[1]) + "]");
         }
         a[id->value] = v;
     }
     return a;
 }
 
-nlohmann::ordered_json lip_json(const rig::Rig& rig,
-                        const std::vector<glm::dvec3>& posed,
-                        const std::vector<glm::dvec3>& rest) {
-    const auto m = rig::measure_lips_full(rig, posed, rest);
-    nlohmann::ordered_json mm, norm;
-    for (int i = 0; i < kLipDimCount; ++i) {
-        const auto d = static_cast<LipDim>(i);
-        const std::string name(kLipDimNames[static_cast<std::size_t>(i)]);
-        mm[name + "_mm"] = *m.mm[d];
-        norm[name] = *m.normalised[d];
-    }
-    return {{"mm", mm}, {"normalised", norm}, {"face_scale_mm", rig.face_scale_mm}};
+nlohmann::ordered_json lip_mm_json(const LipDimensions& mm) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (int i = 0; i < kLipDimCount; ++i)
+        j[std::string(kLipDimNames[static_cast<std::size_t>(i)]) + "_mm"] =
+            *mm.mm[static_cast<std::size_t>(i)];
+    return j;
+}
+
+nlohmann::ordered_json lip_json(const rig::LipMeasurement& lips, double face_scale_mm) {
+    nlohmann::ordered_json norm;
+    for (int i = 0; i < kLipDimCount; ++i)
+        norm[std::string(kLipDimNames[static_cast<std::size_t>(i)])] =
+            *lips.normalised.mm[static_cast<std::size_t>(i)];
+    return {{"mm", lip_mm_json(lips.mm)}, {"normalised", norm}, {"face_scale_mm", face_scale_mm}};
+}
+
+nlohmann::ordered_json contractions_json(const Activations& a) {
+    nlohmann::ordered_json set = nlohmann::ordered_json::object();
+    for (int i = 0; i < kActuatorCount; ++i)
+        if (a[i] != 0) set[std::string(kActuatorNames[static_cast<std::size_t>(i)])] = a[i];
+    return set;
 }
 
 }  // namespace oris::cli

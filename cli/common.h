@@ -1,6 +1,6 @@
 #pragma once
-// Shared pieces of the oris front end: options every command has, parsing of contraction lists,
-// rendering a posed face. Only the front end prints or picks files.
+// Shared pieces of the oris front end: the report every command fills, parsing of contraction
+// lists and viseme codes, report JSON of lips and contractions. Only the front end prints.
 
 #include <filesystem>
 #include <string>
@@ -11,6 +11,7 @@
 
 #include "media/face_image.h"
 #include "rig/deform.h"
+#include "rig/measure.h"
 #include "rig/rig_io.h"
 
 namespace oris::cli {
@@ -27,10 +28,15 @@ struct Report {
 //! \throw oris::InvalidInput naming the entry ("--set: 'zygomatic_majr' is not a muscle ...").
 Activations parse_set(const std::string& spec, const rig::Rig& rig);
 
-//! Lip dimensions as JSON: {"width_mm": ..., ...} and normalised {"width": ...}.
-nlohmann::ordered_json lip_json(const rig::Rig& rig,
-                        const std::vector<glm::dvec3>& posed,
-                        const std::vector<glm::dvec3>& rest);
+//! Lip dimensions in mm as JSON: {"width_mm": ..., ...}.
+nlohmann::ordered_json lip_mm_json(const LipDimensions& mm);
+
+//! A lip measurement as JSON: {"mm": {"width_mm": ...}, "normalised": {"width": ...},
+//! "face_scale_mm": ...}.
+nlohmann::ordered_json lip_json(const rig::LipMeasurement& lips, double face_scale_mm);
+
+//! The non-zero contractions as JSON: {"jaw": 0.4, ...}, in actuator order.
+nlohmann::ordered_json contractions_json(const Activations& a);
 
 //! A DECtalk code given to --viseme ("" = rest). \throw oris::InvalidInput naming the option.
 int parse_viseme(const std::string& code);

@@ -1,5 +1,5 @@
-# oris::library: the viseme library (data + format), starter libraries, lip checks, postures and
-# the animator. Uses rig and speech only: no Ceres, OpenCV, fit or capture.
+# oris::library: the viseme library (data + format), starter libraries, lip checks and the library
+# check, postures and the animator. Uses rig and speech only: no Ceres, OpenCV, fit or capture.
 oris_add_module(library
   SOURCES
     viseme_library.cpp
@@ -7,6 +7,7 @@ oris_add_module(library
     lip_checks.cpp
     animate.cpp
     posture.cpp
+    check.cpp
   PUBLIC oris::rig oris::speech
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(oris_library PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

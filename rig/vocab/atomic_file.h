@@ -61,4 +61,23 @@ inline void replace_file_atomically(const std::filesystem::path& path,
     }
 }
 
+//! A scratch file beside an output (e.g. audio handed to an encoder by path), removed when this
+//! object goes out of scope, whether the work using it succeeded or threw.
+class TemporaryFile {
+public:
+    //! The path `beside` with its extension replaced by `suffix` (e.g. ".audio.tmp.wav").
+    TemporaryFile(const std::filesystem::path& beside, const std::string& suffix)
+        : path_(std::filesystem::path(beside).replace_extension(suffix)) {}
+    ~TemporaryFile() {
+        std::error_code ignored;
+        std::filesystem::remove(path_, ignored);
+    }
+    TemporaryFile(const TemporaryFile&) = delete;
+    TemporaryFile& operator=(const TemporaryFile&) = delete;
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
 }  // namespace oris

@@ -1,0 +1,9 @@
+# oris::produce: media made from the modules below — animate to video (the one function behind
+# oris animate, say and sync), posed pictures and labelled library sheets, the demo.
+oris_add_module(produce
+  SOURCES
+    animate_to_video.cpp
+    pose.cpp
+    demo.cpp
+  PUBLIC oris::library oris::media oris::speech oris::rig oris::render)
+target_compile_options(oris_produce PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

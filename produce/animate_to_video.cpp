@@ -1,0 +1,159 @@
+#include "produce/animate_to_video.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "library/starter.h"
+#include "media/face_image.h"
+#include "media/plot.h"
+#include "media/video_encoder.h"
+#include "rig/deform.h"
+#include "rig/measure.h"
+#include "rig/mesh.h"
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/format.h"
+#include "speech/synth.h"
+
+namespace oris::produce {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The temporary WAV of in-memory audio (synthesised speech: `oris say`) beside the MP4.
+constexpr const char* kSpeechWavSuffix = ".say.tmp.wav";
+
+// The worst (largest) openness at the middle of the timeline's /p b m/ phones, or -inf.
+double worst_bilabial_openness(const speech::PhonemeTimeline& timeline,
+                               const std::vector<LipDimensions>& lips,
+                               double fps) {
+    double worst = -INFINITY;
+    for (const auto& p : timeline.phones) {
+        if (!library::is_closure_code(p.code) || p.code == library::viseme_index("f") ||
+            p.code == library::viseme_index("v"))
+            continue;
+        const double t = (p.start_s + p.end_s) / 2;
+        const auto i = std::min(lips.size() - 1, static_cast<std::size_t>(std::lround(t * fps)));
+        worst = std::max(worst, lips[i][LipDim::Openness].value_or(NAN));
+    }
+    return worst;
+}
+
+void write_plot(const fs::path& path,
+                const std::string& title,
+                const speech::PhonemeTimeline& timeline,
+                const std::vector<library::AnimationFrame>& frames,
+                const std::vector<LipDimensions>& lips) {
+    std::vector<double> times;
+    media::PlotSeries w{"width mm", {40, 90, 200}, {}}, h{"openness mm", {210, 50, 40}, {}};
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        times.push_back(frames[i].time_s);
+        w.values.push_back(lips[i][LipDim::Width].value_or(NAN));
+        h.values.push_back(lips[i][LipDim::Openness].value_or(NAN));
+    }
+    std::vector<media::PlotLabel> labels;
+    for (const auto& p : timeline.phones)
+        labels.push_back({p.start_s,
+                          p.end_s,
+                          std::string(library::kVisemeCodes[static_cast<std::size_t>(p.code)])});
+    render::write_png(path, media::plot_lips(times, {w, h}, labels, title));
+}
+
+}  // namespace
+
+void write_curves(const fs::path& path,
+                  const std::vector<library::AnimationFrame>& frames,
+                  const std::vector<LipDimensions>& lips,
+                  CurveColumns columns) {
+    const bool contractions = columns == CurveColumns::ContractionsAndLipDimensions;
+    write_file_atomically(path, [&](std::ostream& out) {
+        out << "time_s";
+        if (contractions)
+            for (auto n : kActuatorNames) out << ',' << n;
+        for (auto n : kLipDimNames) out << ',' << n << "_mm";
+        out << '\n';
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            out << general(frames[i].time_s);
+            if (contractions)
+                for (int p = 0; p < kActuatorCount; ++p)
+                    out << ',' << general(frames[i].contractions[p]);
+            for (int d = 0; d < kLipDimCount; ++d) {
+                const auto& v = lips[i].mm[static_cast<std::size_t>(d)];
+                out << ',';
+                if (v && std::isfinite(*v)) out << general(*v);
+            }
+            out << '\n';
+        }
+    });
+}
+
+library::VisemeLibrary library_or_starter(const fs::path& path, const rig::RiggedFace& face) {
+    if (!path.empty()) return library::read_library(path);
+    return library::starter_library(rig::Deformer(face.rig, face.mesh));
+}
+
+AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
+                               const library::VisemeLibrary& lib,
+                               const rig::RiggedFace& face,
+                               const library::EmotionTrack& mood,
+                               library::AnimateOptions options,
+                               const AnimateOutputs& outputs) {
+    options.limits = library::rig_limits(face.rig);
+    const auto frames = library::animate(timeline, lib, mood, options);
+    const rig::Deformer deformer(face.rig, face.mesh);
+    AnimateReport report;
+    report.frames = frames.size();
+    report.lips.resize(frames.size());
+
+    // Poses every frame, measures its lips, and hands it to the encoder and the meshes folder.
+    auto pose_frames = [&](media::VideoEncoder* video, render::Renderer* renderer) {
+        if (!outputs.meshes.empty()) fs::create_directories(outputs.meshes);
+        std::vector<glm::dvec3> posed;
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            deformer.pose(frames[i].contractions, posed);
+            report.lips[i] = rig::measure_lips(face.rig, posed, face.mesh.positions);
+            if (video)
+                video->add(media::render_face(*renderer, face, posed, outputs.video->view, false));
+            if (!outputs.meshes.empty()) {
+                char name[32];
+                std::snprintf(name, sizeof name, "frame_%05zu.obj", i);
+                rig::write_mesh(outputs.meshes / name, face.mesh, posed);
+            }
+        }
+    };
+    if (const auto& v = outputs.video) {
+        std::optional<TemporaryFile> wav;
+        std::optional<fs::path> audio;
+        if (v->audio && v->audio->file.empty()) {
+            wav.emplace(v->path, kSpeechWavSuffix);
+            speech::write_wav(wav->path(), v->audio->samples, v->audio->sample_rate);
+            audio = wav->path();
+        } else if (v->audio) {
+            audio = v->audio->file;
+        }
+        replace_file_atomically(v->path, [&](const fs::path& tmp) {
+            render::Renderer renderer(v->width, v->height);  // one for all frames
+            media::VideoEncoder video(tmp, v->width, v->height, options.fps, audio);
+            pose_frames(&video, &renderer);
+            video.finish();
+        });
+        report.written.push_back(v->path.string());
+    } else {
+        pose_frames(nullptr, nullptr);
+    }
+    if (!outputs.meshes.empty()) report.written.push_back(outputs.meshes.string());
+    if (!outputs.curves.empty()) {
+        write_curves(outputs.curves, frames, report.lips, outputs.curve_columns);
+        report.written.push_back(outputs.curves.string());
+    }
+    if (!outputs.plot.empty()) {
+        write_plot(outputs.plot, outputs.plot_title, timeline, frames, report.lips);
+        report.written.push_back(outputs.plot.string());
+    }
+    const double worst = worst_bilabial_openness(timeline, report.lips, options.fps);
+    if (std::isfinite(worst)) report.max_bilabial_openness_mm = worst;
+    return report;
+}
+
+}  // namespace oris::produce

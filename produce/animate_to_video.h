@@ -1,0 +1,83 @@
+#pragma once
+//! \file Animate to video: one function behind `oris animate`, `oris say` and `oris sync`. A
+//! phoneme timeline (+ emotion) goes through the viseme library to per-frame contractions
+//! (library/animate.h); each frame is posed, its lips measured, and rendered into an H.264 MP4
+//! (audio muxed), written as meshes, as a curves CSV and as a lip-trajectory plot, as requested.
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "library/animate.h"
+#include "library/viseme_library.h"
+#include "render/render.h"
+#include "rig/rig_io.h"
+#include "rig/vocab/lip_dimensions.h"
+#include "speech/transcript.h"
+
+namespace oris::produce {
+
+//! The audio an MP4 carries: a file FFmpeg reads, or mono 16-bit PCM (synthesised speech), which
+//! goes to the encoder as a temporary WAV beside the MP4 (`<name>.say.tmp.wav`), removed afterwards.
+struct AudioTrack {
+    std::filesystem::path file;
+    std::vector<std::int16_t> samples;
+    int sample_rate = 0;
+};
+
+struct VideoRequest {
+    std::filesystem::path path;  //!< MP4 to write (H.264), replaced atomically
+    int width = 640, height = 480;
+    render::View view = render::View::Front;
+    std::optional<AudioTrack> audio;
+};
+
+//! The per-frame curves CSV: `time_s`, then the contractions (`oris animate`) or not (`oris say`,
+//! `oris sync`), then the lip dimensions `<dimension>_mm` (empty where a dimension is missing).
+enum class CurveColumns { LipDimensions, ContractionsAndLipDimensions };
+
+//! What to write; empty paths are not written.
+struct AnimateOutputs {
+    std::optional<VideoRequest> video;
+    std::filesystem::path curves;
+    CurveColumns curve_columns = CurveColumns::ContractionsAndLipDimensions;
+    std::filesystem::path meshes;  //!< folder: frame_00000.obj, frame_00001.obj, ...
+    std::filesystem::path plot;    //!< PNG of width and openness over time with the phonemes
+    std::string plot_title;
+};
+
+struct AnimateReport {
+    std::size_t frames = 0;
+    //! Per-frame lip dimensions of the posed face (mm).
+    std::vector<LipDimensions> lips;
+    //! The files and folders written, in the order video, meshes, curves, plot.
+    std::vector<std::string> written;
+    //! The largest lip openness at the middle of a /p b m/ phone (none when the timeline has
+    //! none, or its openness is not measured).
+    std::optional<double> max_bilabial_openness_mm;
+};
+
+//! Animates `timeline` on `face` with `lib` and `mood` (options.limits are the rig's clamps) and
+//! writes the requested outputs. Each file is written atomically: on failure no temporary file
+//! is left and an existing output keeps its content.
+//! \throw oris::InvalidInput / oris::IoError naming the option or file.
+AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
+                               const library::VisemeLibrary& lib,
+                               const rig::RiggedFace& face,
+                               const library::EmotionTrack& mood,
+                               library::AnimateOptions options,
+                               const AnimateOutputs& outputs);
+
+//! Writes the curves CSV of `frames` with their lip dimensions `lips` (one per frame), atomically.
+void write_curves(const std::filesystem::path& path,
+                  const std::vector<library::AnimationFrame>& frames,
+                  const std::vector<LipDimensions>& lips,
+                  CurveColumns columns);
+
+//! The library at `path`, or when `path` is empty the hand-authored starter library of `face`.
+library::VisemeLibrary library_or_starter(const std::filesystem::path& path,
+                                          const rig::RiggedFace& face);
+
+}  // namespace oris::produce

@@ -1,0 +1,53 @@
+#pragma once
+//! \file Static pictures of a face: one posture written as an image or a mesh (`oris pose`,
+//! `oris library pose`), and the labelled contact sheet of a library's visemes or emotions
+//! (`oris library sheet`).
+
+#include <filesystem>
+#include <string>
+
+#include "library/animate.h"
+#include "library/viseme_library.h"
+#include "render/render.h"
+#include "rig/measure.h"
+#include "rig/rig_io.h"
+
+namespace oris::produce {
+
+struct ImageRequest {
+    render::View view = render::View::Front;
+    bool show_muscles = false;
+    int width = 640, height = 480;
+};
+
+//! `base` with every non-zero contraction of `set` put on top (`oris pose --library --set`).
+Activations set_on_top(Activations base, const Activations& set);
+
+//! Poses `face` with `a` and writes it to `out`: rendered as `image` for a .png name, else as a
+//! mesh (.obj, .ply, .off, .stl). Returns the posed lips measured against the rest face.
+rig::LipMeasurement write_pose(const rig::RiggedFace& face,
+                               const Activations& a,
+                               const std::filesystem::path& out,
+                               const ImageRequest& image);
+
+//! The lips of `face` posed with `a`, measured against the rest face.
+rig::LipMeasurement measure_pose(const rig::RiggedFace& face, const Activations& a);
+
+enum class SheetContent { Visemes, Emotions };
+
+struct LibrarySheet {
+    render::Image image;
+    std::size_t tiles = 0;
+};
+
+//! Every viseme of `lib` (blended with `mood`) or every emotion, one front-view tile of
+//! tile_size pixels each labelled with its DECtalk code or emotion name, `columns` per row
+//! (emotions: at most three, so that the six make two rows).
+LibrarySheet library_sheet(const library::VisemeLibrary& lib,
+                           const rig::RiggedFace& face,
+                           SheetContent content,
+                           const library::EmotionTrack& mood,
+                           int tile_size,
+                           int columns);
+
+}  // namespace oris::produce

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "media/canvas.h"
+
 namespace oris::media {
 
 render::Image render_face(render::Renderer& renderer,
@@ -65,6 +67,36 @@ render::Image render_face(render::Renderer& renderer,
         }
     }
     return renderer.render(rm, opt);
+}
+
+void label_image(render::Image& image, const std::string& text) {
+    detail::Canvas canvas(image);
+    cairo_t* cr = canvas.cr();
+    double size = std::max(13.0, 0.12 * std::min(image.width, image.height));
+    canvas.font(size, size >= 16);  // bold closes up the small sizes
+    // a long name on a small tile: smaller type, so that the whole label stays on the tile
+    const double fits = (image.width - 0.8 * size) / (canvas.text_width(text) + 0.6 * size);
+    if (fits < 1) {
+        size *= fits;
+        canvas.font(size, size >= 16);
+    }
+    const double pad = std::round(0.3 * size), margin = std::round(0.25 * size);
+    cairo_font_extents_t fe;
+    cairo_font_extents(cr, &fe);
+    const double w = canvas.text_width(text) + 2 * pad, h = fe.ascent + fe.descent + pad;
+    const double r = 0.25 * size;
+    // the plate: a rounded rectangle at the corner
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, margin + w - r, margin + r, r, -std::numbers::pi / 2, 0);
+    cairo_arc(cr, margin + w - r, margin + h - r, r, 0, std::numbers::pi / 2);
+    cairo_arc(cr, margin + r, margin + h - r, r, std::numbers::pi / 2, std::numbers::pi);
+    cairo_arc(cr, margin + r, margin + r, r, std::numbers::pi, 1.5 * std::numbers::pi);
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 0.05, 0.06, 0.08, 0.62);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.98, 0.98, 0.98);
+    canvas.text(margin + pad, margin + pad / 2 + fe.ascent, text);
+    image = canvas.image();
 }
 
 render::Image contact_sheet(const std::vector<render::Image>& images, int columns) {

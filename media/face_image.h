@@ -1,7 +1,8 @@
 #pragma once
 //! \file Pictures of a rigged face: a posed face rendered with its regions (and muscles, if asked),
-//! and contact sheets of such pictures.
+//! labels on such pictures, and contact sheets of them.
 
+#include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -17,6 +18,10 @@ render::Image render_face(render::Renderer& renderer,
                           const std::vector<glm::dvec3>& positions,
                           render::View view,
                           bool show_muscles);
+
+//! Writes `text` (e.g. a viseme code or an emotion name) in the top-left corner of `image`, white
+//! on a translucent dark plate, sized to the image.
+void label_image(render::Image& image, const std::string& text);
 
 //! Pastes images into a grid (all the same size), with a gap.
 render::Image contact_sheet(const std::vector<render::Image>& images, int columns);

@@ -46,7 +46,7 @@ void write_plot(const fs::path& path,
                 const std::vector<library::AnimationFrame>& frames,
                 const std::vector<LipDimensions>& lips) {
     std::vector<double> times;
-    media::PlotSeries w{"width mm", {40, 90, 200}, {}}, h{"openness mm", {210, 50, 40}, {}};
+    media::PlotSeries w{"lip width", {40, 90, 200}, {}}, h{"lip openness", {210, 50, 40}, {}};
     for (std::size_t i = 0; i < frames.size(); ++i) {
         times.push_back(frames[i].time_s);
         w.values.push_back(lips[i][LipDim::Width].value_or(NAN));

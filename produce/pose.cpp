@@ -4,20 +4,11 @@
 
 #include "library/posture.h"
 #include "media/face_image.h"
-#include "media/plot.h"
 #include "rig/deform.h"
 #include "rig/mesh.h"
 #include "rig/vocab/text.h"
 
 namespace oris::produce {
-namespace {
-
-void label_tile(render::Image& img, const std::string& text) {
-    const unsigned char white[3] = {250, 250, 250};
-    media::draw_text(img, 8, 8, text, white, 3);
-}
-
-}  // namespace
 
 Activations set_on_top(Activations base, const Activations& set) {
     for (int i = 0; i < kActuatorCount; ++i)
@@ -59,7 +50,7 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
     auto tile = [&](const Activations& a, std::string_view label) {
         deformer.pose(a, posed);
         tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
-        label_tile(tiles.back(), std::string(label));
+        media::label_image(tiles.back(), std::string(label));
     };
     if (content == SheetContent::Visemes) {
         for (int v = 0; v < library::kVisemeCount; ++v)

@@ -13,6 +13,7 @@ add_executable(oris
   cmd_speech.cpp)
 target_link_libraries(oris PRIVATE
   oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media oris::author
+  oris::produce
   oris::trackio CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
 target_compile_options(oris PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 target_compile_definitions(oris PRIVATE ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

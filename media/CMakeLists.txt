@@ -3,7 +3,7 @@
 # with Cairo (Debian libcairo2-dev). FFmpeg and Cairo stay private.
 oris_add_module(media
   SOURCES
-    canvas.cpp
+    detail/canvas.cpp
     face_image.cpp
     plot.cpp
     video_encoder.cpp

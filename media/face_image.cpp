@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "media/canvas.h"
+#include "media/detail/canvas.h"
 
 namespace oris::media {
 

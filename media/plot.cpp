@@ -5,7 +5,7 @@
 #include <string>
 #include <numbers>
 
-#include "media/canvas.h"
+#include "media/detail/canvas.h"
 #include "rig/vocab/format.h"
 
 namespace oris::media {

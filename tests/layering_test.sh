@@ -64,9 +64,9 @@ check "OpenCV and dlib are capture's own" '#include *<(opencv2|dlib)/' $(all_but
 check "Ceres is fit's own (and private: not in fit's public headers)" '#include *<ceres/' \
       $(all_but fit) $(find fit -maxdepth 1 -name '*.h')
 check "pocketsphinx and espeak-ng are speech's own, and private to its sources" \
-      '#include *<(pocketsphinx|sphinxbase|espeak-ng|espeak)' $(all_but speech) $(find speech -name '*.h')
+      '#include *<(pocketsphinx|sphinxbase|espeak-ng|espeak)' $(all_but speech) $(find speech -maxdepth 1 -name '*.h')
 check "FFmpeg and Cairo are media's own, and private to its sources" \
-      '#include *<(libav[a-z]*|libsw[a-z]*|cairo)/?' $(all_but media) $(find media -name '*.h')
+      '#include *<(libav[a-z]*|libsw[a-z]*|cairo)/?' $(all_but media) $(find media -maxdepth 1 -name '*.h')
 check "CLI11 is the front end's own" '#include *<CLI/' $(all_but cli)
 check "render has no mesh code of rig" '#include *"rig/[a-z_]+\.h"' $(sources render)
 

@@ -1,4 +1,4 @@
-#include "media/canvas.h"
+#include "media/detail/canvas.h"
 
 #include <cstdint>
 #include <cstring>

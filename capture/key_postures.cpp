@@ -12,20 +12,44 @@
 namespace oris::capture {
 namespace {
 
-bool in(const std::string& p, std::initializer_list<const char*> set) {
-    return std::any_of(set.begin(), set.end(), [&](const char* s) { return p == s; });
-}
-
 double value(const LipFrame& f, LipDim d) { return f.mm[d].value_or(0.0); }
 
 }  // namespace
 
-KeyRule key_rule(const std::string& p) {
-    if (in(p, {"p", "b", "m", "f", "v"})) return KeyRule::MinOpenness;
-    if (in(p, {"aa", "ae", "ah", "ao", "aw", "ay", "eh", "er"})) return KeyRule::MaxOpenness;
-    if (in(p, {"w", "uw", "uh", "ow", "oy", "r", "sh", "zh", "ch", "jh"})) return KeyRule::MinWidth;
-    if (in(p, {"iy", "ih", "ey", "y"})) return KeyRule::MaxWidth;
+KeyRule key_rule(speech::LipClass lip) {
+    using speech::LipClass;
+    switch (lip) {
+        case LipClass::Bilabial:
+        case LipClass::Labiodental:
+            return KeyRule::MinOpenness;
+        case LipClass::Open:
+        case LipClass::OpenFront:
+        case LipClass::OpenRColoured:
+        case LipClass::MidFront:
+        case LipClass::RColoured:
+        case LipClass::RoundedOpen:
+            return KeyRule::MaxOpenness;
+        case LipClass::Protruded:
+        case LipClass::Rounded:
+        case LipClass::RoundedClosing:
+        case LipClass::RoundedCompound:
+        case LipClass::Pursed:
+            return KeyRule::MinWidth;
+        case LipClass::Spread:
+        case LipClass::SpreadMid:
+            return KeyRule::MaxWidth;
+        case LipClass::Silence:
+        case LipClass::Schwa:
+        case LipClass::Lateral:
+        case LipClass::Tongue:
+            return KeyRule::Middle;
+    }
     return KeyRule::Middle;
+}
+
+KeyRule key_rule(const std::string& p) {
+    const auto code = speech::arpabet_code(p);
+    return code ? key_rule(speech::lip_class(*code)) : KeyRule::Middle;
 }
 
 std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<speech::TimedLabel>& phones) {

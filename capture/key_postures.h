@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "speech/labels.h"
+#include "speech/phone_table.h"
 #include "rig/vocab/lip_track.h"
 
 namespace oris::capture {
@@ -27,7 +28,10 @@ enum class KeyRule {
     Middle,       //!< other consonants: the middle valid frame
 };
 
-//! The rule for a lowercase ARPAbet phone (stress digits dropped).
+//! The rule of a lip class (speech/phone_table.h).
+KeyRule key_rule(speech::LipClass lip);
+//! The rule for a lowercase ARPAbet phone (stress digits dropped): the rule of its DECtalk row's
+//! lip class; Middle for a label that is not an ARPAbet phone.
 KeyRule key_rule(const std::string& phone);
 
 struct KeyPosture {

@@ -52,8 +52,9 @@ void add_capture_command(CLI::App& app, Report& report) {
     cmd->add_option("--colour-tolerance", o->colour_tolerance, "painted-lip mode: hue difference accepted as paint, degrees")
         ->capture_default_str()->check(CLI::Range(0.5, 90.0));
     cmd->add_option("--overlay", o->overlay, "also write the video with contour, landmarks and dimensions drawn (.mp4, .avi)");
-    cmd->add_option("--transcript", o->transcript, "timed transcript: GRID .align words or `start end label` TSV (seconds)");
-    cmd->add_option("--transcript-kind", o->transcript_kind, "auto, words or phones (auto: .align = words; "
+    cmd->add_option("--transcript", o->transcript, "timed transcript: any format oris animate reads (GRID .align words, `start end label` TSV in seconds, "
+                    "HTK .lab, TextGrid, MFA JSON)");
+    cmd->add_option("--transcript-kind", o->transcript_kind, "auto, words or phones (auto: .align and words-only tiers = words; "
                     "else phones when every label is an ARPAbet phone)")
         ->capture_default_str()->check(CLI::IsMember({"auto", "words", "phones"}));
     cmd->add_option("--dictionary", o->dictionary, "CMU pronouncing dictionary for word transcripts")->capture_default_str();
@@ -107,18 +108,12 @@ void add_capture_command(CLI::App& app, Report& report) {
 
         // The transcript is read before the video so a bad transcript fails fast.
         std::vector<speech::TimedLabel> phones;
-        if (!o->transcript.empty()) {
-            const auto labels = speech::read_timed_labels(o->transcript);
-            bool words = o->transcript_kind == "words";
-            if (o->transcript_kind == "auto") {
-                words = std::filesystem::path(o->transcript).extension() == ".align" ||
-                        !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
-                            return speech::is_arpabet(l.label) || speech::is_silence(l.label);
-                        });
-            }
-            phones = words ? speech::expand_to_phones(labels, speech::PronouncingDictionary::read(o->dictionary))
-                           : speech::phones_as_given(labels);
-        }
+        if (!o->transcript.empty())
+            phones = speech::read_phone_segments(o->transcript,
+                                                 o->transcript_kind == "words"    ? speech::LabelKind::Words
+                                                 : o->transcript_kind == "phones" ? speech::LabelKind::Phones
+                                                                                  : speech::LabelKind::Auto,
+                                                 o->dictionary);
 
         int last_percent = -1;
         const bool quiet = o->quiet;

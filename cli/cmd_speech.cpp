@@ -121,39 +121,6 @@ std::size_t animate_to_mp4(const speech::PhonemeTimeline& timeline,
     return frames.size();
 }
 
-// An alignment as a PhonemeTimeline (DECtalk codes) covering the whole audio.
-speech::PhonemeTimeline alignment_timeline(const speech::Alignment& a) {
-    speech::PhonemeTimeline t;
-    double prev = 0;
-    for (const auto& p : a.phones) {
-        if (p.start_s > prev) t.phones.push_back({prev, p.start_s, 0, "sil"});
-        const double start = std::max(prev, p.start_s);
-        if (p.end_s <= start) continue;
-        const auto code = speech::map_phone(p.label, speech::PhoneSet::Arpabet);
-        t.phones.push_back({start, p.end_s, code.value_or(0), p.label});
-        prev = p.end_s;
-    }
-    if (a.audio_s > prev) t.phones.push_back({prev, a.audio_s, 0, "sil"});
-    return t;
-}
-
-// Writes ARPAbet phone timings: .lab in HTK 100 ns units, anything else (.tsv) in seconds.
-void write_alignment(const fs::path& path, const speech::Alignment& a) {
-    const bool lab = path.extension() == ".lab";
-    if (!lab && path.extension() != ".tsv")
-        throw InvalidInput(path.string() + ": expected a .lab (HTK) or .tsv transcript name");
-    write_file_atomically(path, [&](std::ostream& out) {
-        if (!lab) out << "# start_s end_s phone (ARPAbet)\n";
-        for (const auto& p : a.phones) {
-            if (lab)
-                out << std::llround(p.start_s * 1e7) << ' ' << std::llround(p.end_s * 1e7) << ' '
-                    << p.label << '\n';
-            else
-                out << general(p.start_s) << '\t' << general(p.end_s) << '\t' << p.label << '\n';
-        }
-    });
-}
-
 nlohmann::ordered_json alignment_json(const speech::Alignment& a) {
     nlohmann::ordered_json words = nlohmann::ordered_json::array(),
                            phones = nlohmann::ordered_json::array();
@@ -161,7 +128,7 @@ nlohmann::ordered_json alignment_json(const speech::Alignment& a) {
         words.push_back({{"word", w.label}, {"start_s", w.start_s}, {"end_s", w.end_s}});
     for (const auto& p : a.phones)
         phones.push_back({{"phone", p.label}, {"start_s", p.start_s}, {"end_s", p.end_s}});
-    nlohmann::ordered_json j = {{"mode", a.recognised ? "phone-recognition" : "forced-alignment"},
+    nlohmann::ordered_json j = {{"mode", std::string(speech::alignment_mode(a))},
                                 {"audio_s", a.audio_s},
                                 {"low_confidence", a.low_confidence}};
     if (!a.recognised) j["short_phone_share"] = a.short_phone_share;
@@ -190,17 +157,6 @@ void alignment_lines(const speech::Alignment& a, Report& report) {
     if (a.low_confidence)
         report.lines.push_back("warning: low-confidence alignment: the text may not match the "
                                "audio");
-}
-
-// --g2p: espeak-ng's pronunciation of a word missing from the dictionary, in ARPAbet.
-void use_espeak_letter_to_sound(speech::AlignOptions& ao) {
-    ao.letter_to_sound = [](const std::string& word) {
-        try {
-            return speech::espeak_to_arpabet(speech::espeak_phonemes(word));
-        } catch (const InvalidInput& e) {
-            throw InvalidInput("--g2p: \"" + word + "\": " + e.what());
-        }
-    };
 }
 
 }  // namespace
@@ -317,11 +273,11 @@ void add_align_command(CLI::App& app, Report& report) {
         }
         speech::AlignOptions ao;
         if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
-        if (o->g2p) use_espeak_letter_to_sound(ao);
+        if (o->g2p) ao.letter_to_sound = speech::espeak_letter_to_sound();
         std::optional<std::string> text;
         if (!o->text.empty()) text = o->text;
         const auto a = speech::align_audio(o->audio, text, ao);
-        if (!o->out.empty()) write_alignment(o->out, a);
+        if (!o->out.empty()) speech::write_alignment(o->out, a);
         report.summary = {{"command", "align"}, {"audio", o->audio}};
         const auto aj = alignment_json(a);
         for (const auto& [k, v] : aj.items()) report.summary[k] = v;
@@ -354,14 +310,14 @@ void add_sync_command(CLI::App& app, Report& report) {
         render::parse_view(o->anim.view);
         speech::AlignOptions ao;
         if (!o->dictionary.empty()) ao.dictionary = o->dictionary;
-        if (o->g2p) use_espeak_letter_to_sound(ao);
+        if (o->g2p) ao.letter_to_sound = speech::espeak_letter_to_sound();
         const auto a = speech::align_audio(o->audio, o->text, ao);
         std::vector<std::string> written;
         if (!o->transcript_out.empty()) {
-            write_alignment(o->transcript_out, a);
+            speech::write_alignment(o->transcript_out, a);
             written.push_back(o->transcript_out);
         }
-        const auto timeline = alignment_timeline(a);
+        const auto timeline = speech::alignment_timeline(a);
         const auto frames = animate_to_mp4(timeline, o->anim, o->audio, o->out);
         written.push_back(o->out);
         if (!o->anim.curves.empty()) written.push_back(o->anim.curves);

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "speech/phone_table.h"
 #include "speech/phonemes.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
@@ -19,15 +20,25 @@ constexpr double kMaxDynamicsStepS = 1e-3;  // integration sub-step of the muscl
 
 int code_of(std::string_view c) { return viseme_index(c); }
 
-bool is_rounded(std::string_view c) {
-    return c == "w" || c == "uw" || c == "uh" || c == "ow" || c == "oy" || c == "ao" || c == "yu" ||
-           c == "ur" || c == "or";
+// Strong codes dominate their neighbours; weak ones borrow their lip shape (docs/model.md 11.2).
+bool is_rounded(int code) {
+    using speech::LipClass;
+    switch (speech::lip_class(code)) {
+        case LipClass::Protruded:
+        case LipClass::Rounded:
+        case LipClass::RoundedClosing:
+        case LipClass::RoundedOpen:
+        case LipClass::RoundedCompound:
+            return true;
+        default:
+            return false;
+    }
 }
 
-bool is_weak(std::string_view c) {  // segments that borrow their lip shape (MODEL.md 11.2)
-    return c == "hx" || c == "ax" || c == "ix" || c == "q" || c == "t" || c == "d" || c == "n" ||
-           c == "k" || c == "g" || c == "nx" || c == "ll" || c == "lx" || c == "el" || c == "en" ||
-           c == "dx" || c == "tx" || c == "dz" || c == "s" || c == "z" || c == "th" || c == "dh";
+bool is_weak(int code) {
+    using speech::LipClass;
+    const LipClass c = speech::lip_class(code);
+    return c == LipClass::Schwa || c == LipClass::Lateral || c == LipClass::Tongue;
 }
 
 // Fritsch-Carlson monotone cubic through (x_k, y_k), evaluated at t.
@@ -281,14 +292,13 @@ Interpolation parse_interpolation(std::string_view name) {
 DominanceTable default_dominance() {
     DominanceTable d;
     for (int v = 0; v < kVisemeCount; ++v) {
-        const std::string_view c = kVisemeCodes[static_cast<std::size_t>(v)];
-        const bool strong = is_closure_code(v) || is_rounded(c);
+        const bool strong = is_closure_code(v) || is_rounded(v);
         double a = 0.6;
         if (v == 0)
             a = 0.5;
         else if (strong)
             a = 1.0;
-        else if (is_weak(c))
+        else if (is_weak(v))
             a = 0.2;
         auto& row = d.alpha[static_cast<std::size_t>(v)];
         row.fill(a);
@@ -367,16 +377,14 @@ std::vector<Key> key_visemes(const speech::PhonemeTimeline& timeline, const Vise
 }
 
 bool is_closure_code(int code) {
-    if (code < 0 || code >= kVisemeCount) return false;
-    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
-    return c == "p" || c == "b" || c == "m" || c == "f" || c == "v";
+    const auto c = speech::lip_class(code);
+    return c == speech::LipClass::Bilabial || c == speech::LipClass::Labiodental;
 }
 
 std::vector<int> closure_actuators(int code) {
     if (!is_closure_code(code)) return {};
-    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
     // /f v/: the jaw and depressor labii take the lower lip off the teeth
-    if (c == "f" || c == "v") return {kJawId, 4, 5};
+    if (speech::lip_class(code) == speech::LipClass::Labiodental) return {kJawId, 4, 5};
     // /p b m/: also the upper-lip raisers (levator labii superioris, LLSAN), which part the lips
     return {kJawId, 4, 5, 6, 7, 12, 13};
 }

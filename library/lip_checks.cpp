@@ -4,19 +4,30 @@
 #include <cstdio>
 
 #include "library/viseme_library.h"
+#include "speech/phone_table.h"
 #include "rig/vocab/format.h"
 
 namespace oris::library {
 
 LipRequirement lip_requirement(int code) {
-    if (code < 0 || code >= kVisemeCount) return LipRequirement::None;
-    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
-    if (c == "p" || c == "b" || c == "m") return LipRequirement::Closed;
-    if (c == "f" || c == "v") return LipRequirement::TeethTuck;
-    if (c == "w" || c == "uw" || c == "uh") return LipRequirement::RoundedProtruded;
-    if (c == "ow" || c == "oy" || c == "ao") return LipRequirement::Rounded;
-    if (c == "aa" || c == "ah" || c == "ae" || c == "ay" || c == "aw") return LipRequirement::Open;
-    return LipRequirement::None;
+    using speech::LipClass;
+    switch (speech::lip_class(code)) {
+        case LipClass::Bilabial:
+            return LipRequirement::Closed;
+        case LipClass::Labiodental:
+            return LipRequirement::TeethTuck;
+        case LipClass::Protruded:
+            return LipRequirement::RoundedProtruded;
+        case LipClass::Rounded:
+        case LipClass::RoundedClosing:
+        case LipClass::RoundedOpen:
+            return LipRequirement::Rounded;
+        case LipClass::Open:
+        case LipClass::OpenFront:
+            return LipRequirement::Open;
+        default:
+            return LipRequirement::None;
+    }
 }
 
 LipCheck check_lips(LipRequirement req,

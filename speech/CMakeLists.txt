@@ -8,6 +8,14 @@ oris_add_module(speech
     pronouncing_dictionary.cpp
     labels.cpp
     transcript.cpp
+    formats/registry.cpp
+    formats/columns.cpp
+    formats/htk_lab.cpp
+    formats/grid_align.cpp
+    formats/tsv.cpp
+    formats/rhubarb.cpp
+    formats/mfa_json.cpp
+    formats/textgrid.cpp
     align.cpp
     synth.cpp
   PRIVATE nlohmann_json::nlohmann_json)

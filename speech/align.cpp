@@ -25,7 +25,12 @@
 #include <sstream>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/atomic_file.h"
+#include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
+#include "speech/formats/formats.h"
+#include "speech/synth.h"
+#include "speech/phone_table.h"
 
 
 namespace oris::speech {
@@ -33,33 +38,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
-// espeak-ng en-us phoneme mnemonics -> ARPAbet (checked against espeak-ng 1.51 output for
-// the words of tests/capture/align_test.cpp). Longest names first is not needed: the parser
-// tries every name and keeps the longest match.
-struct EspeakArpabet {
-    std::string_view espeak;
-    std::string_view arpabet;  // space-separated
-};
-constexpr EspeakArpabet kEspeakArpabet[] = {
-    // vowels
-    {"@", "ah"}, {"@2", "ah"}, {"@5", "ah"}, {"@-", "ah"}, {"@L", "ah l"}, {"@r", "er"},
-    {"3", "er"}, {"3:", "er"}, {"a", "ae"}, {"a#", "ah"}, {"a2", "ah"}, {"aa", "ae"},
-    {"A:", "aa"}, {"A@", "aa r"}, {"A", "aa"}, {"aI", "ay"}, {"aI@", "ay er"}, {"aI3", "ay er"},
-    {"aU", "aw"}, {"aU@", "aw er"}, {"e", "eh"}, {"e@", "eh r"}, {"eI", "ey"}, {"E", "eh"},
-    {"E2", "eh"}, {"E@", "eh r"}, {"i", "iy"}, {"i:", "iy"}, {"i@", "ih r"}, {"i@3", "ih r"},
-    {"I", "ih"}, {"I#", "ih"}, {"I2", "ih"}, {"0", "aa"}, {"0@", "aa r"}, {"O", "ao"},
-    {"O:", "ao"}, {"O2", "ao"}, {"O@", "ao r"}, {"o@", "ao r"}, {"OI", "oy"}, {"o", "ow"},
-    {"oU", "ow"}, {"oU#", "ow"}, {"u", "uw"}, {"u:", "uw"}, {"u@", "uh r"}, {"U", "uh"},
-    {"U@", "uh r"}, {"V", "ah"},
-    // consonants
-    {"p", "p"}, {"b", "b"}, {"t", "t"}, {"d", "d"}, {"k", "k"}, {"g", "g"}, {"f", "f"},
-    {"v", "v"}, {"T", "th"}, {"D", "dh"}, {"s", "s"}, {"z", "z"}, {"S", "sh"}, {"Z", "zh"},
-    {"h", "hh"}, {"tS", "ch"}, {"dZ", "jh"}, {"m", "m"}, {"n", "n"}, {"N", "ng"}, {"l", "l"},
-    {"L", "l"}, {"r", "r"}, {"r-", "r"}, {"j", "y"}, {"w", "w"}, {"W", "w"}, {"x", "k"},
-    {"?", "t"}, {"t#", "t"}, {"d#", "d"}, {"n-", "ah n"}, {"m-", "ah m"}, {"l-", "ah l"},
-    {"z#", "z"}, {"s2", "s"}, {"t2", "t"},
-};
 
 // Stress, syllable and boundary marks in espeak phoneme strings and event names; "_" is a pause.
 bool is_espeak_mark(char c) {
@@ -202,10 +180,10 @@ std::vector<std::string> espeak_to_arpabet(std::string_view phonemes) {
             ++i;
             continue;
         }
-        const EspeakArpabet* best = nullptr;
-        for (const auto& e : kEspeakArpabet)
-            if (phonemes.substr(i, e.espeak.size()) == e.espeak &&
-                (!best || e.espeak.size() > best->espeak.size()))
+        const EspeakName* best = nullptr;
+        for (const auto& e : kEspeakNames)
+            if (!e.arpabet.empty() && phonemes.substr(i, e.name.size()) == e.name &&
+                (!best || e.name.size() > best->name.size()))
                 best = &e;
         // a lone ':' lengthens the previous phoneme ("_:" pause, "3:" when written apart)
         if (!best && phonemes[i] == ':') {
@@ -218,7 +196,7 @@ std::vector<std::string> espeak_to_arpabet(std::string_view phonemes) {
                                ") is not an en-us phoneme oris knows");
         std::istringstream arpa{std::string(best->arpabet)};
         for (std::string p; arpa >> p;) out.push_back(p);
-        i += best->espeak.size();
+        i += best->name.size();
     }
     return out;
 }
@@ -475,6 +453,50 @@ Alignment align_audio(const fs::path& audio,
     } catch (const InvalidInput& e) {
         throw InvalidInput(audio.string() + ": " + e.what());
     }
+}
+
+std::function<std::vector<std::string>(const std::string& word)> espeak_letter_to_sound() {
+    return [](const std::string& word) {
+        try {
+            return espeak_to_arpabet(espeak_phonemes(word));
+        } catch (const InvalidInput& e) {
+            throw InvalidInput("--g2p: \"" + word + "\": " + e.what());
+        }
+    };
+}
+
+PhonemeTimeline alignment_timeline(const Alignment& a) {
+    PhonemeTimeline t;
+    double prev = 0;
+    for (const auto& p : a.phones) {
+        if (p.start_s > prev) t.phones.push_back({prev, p.start_s, 0, "sil"});
+        const double start = std::max(prev, p.start_s);
+        if (p.end_s <= start) continue;
+        const auto code = map_phone(p.label, PhoneSet::Arpabet);
+        t.phones.push_back({start, p.end_s, code.value_or(0), p.label});
+        prev = p.end_s;
+    }
+    if (a.audio_s > prev) t.phones.push_back({prev, a.audio_s, 0, "sil"});
+    return t;
+}
+
+void write_alignment(const fs::path& path, const Alignment& a) {
+    const bool lab = path.extension() == ".lab";
+    if (!lab && path.extension() != ".tsv")
+        throw InvalidInput(path.string() + ": expected a .lab (HTK) or .tsv transcript name");
+    write_file_atomically(path, [&](std::ostream& out) {
+        if (lab) {
+            out << formats::write_htk_lab(a.phones);
+            return;
+        }
+        out << "# start_s end_s phone (ARPAbet)\n";
+        for (const auto& p : a.phones)
+            out << general(p.start_s) << '\t' << general(p.end_s) << '\t' << p.label << '\n';
+    });
+}
+
+std::string_view alignment_mode(const Alignment& a) {
+    return a.recognised ? "phone-recognition" : "forced-alignment";
 }
 
 }  // namespace oris::speech

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "speech/labels.h"
+#include "speech/transcript.h"
 
 namespace oris::speech {
 
@@ -105,5 +106,21 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
 Alignment align_audio(const std::filesystem::path& audio,
                       const std::optional<std::string>& text,
                       const AlignOptions& options = {});
+
+//! espeak-ng's letter-to-sound as an AlignOptions::letter_to_sound (oris align --g2p): a word's
+//! espeak_phonemes (speech/synth.h) in ARPAbet (espeak_to_arpabet). \throw oris::InvalidInput
+//! "--g2p: "<word>": ..." for a phoneme oris does not know.
+std::function<std::vector<std::string>(const std::string& word)> espeak_letter_to_sound();
+
+//! An alignment as a PhonemeTimeline (DECtalk codes, each phone mapped alone) covering the whole
+//! audio: gaps and the end of the audio are silence, overlaps are cut.
+PhonemeTimeline alignment_timeline(const Alignment& a);
+
+//! Writes the ARPAbet phone timings atomically: .lab in HTK 100 ns units, .tsv in seconds.
+//! \throw oris::InvalidInput for another extension; oris::IoError.
+void write_alignment(const std::filesystem::path& path, const Alignment& a);
+
+//! "phone-recognition" (no text) or "forced-alignment".
+std::string_view alignment_mode(const Alignment& a);
 
 }  // namespace oris::speech

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
+#include "speech/transcript.h"
 
 namespace oris::speech {
 
@@ -28,34 +28,34 @@ bool is_arpabet(const std::string& label) {
     return std::find(kArpabetPhones.begin(), kArpabetPhones.end(), p) != kArpabetPhones.end();
 }
 
+namespace {
+
+std::vector<TimedLabel> lowered_labels(const std::filesystem::path& path, bool* words) {
+    auto t = read_transcript_labels(path);
+    if (t.labels.empty()) throw InvalidInput(path.string() + ": transcript has no labels");
+    for (auto& l : t.labels) l.label = to_lower_ascii(l.label);
+    if (words) *words = t.words;
+    return std::move(t.labels);
+}
+
+}  // namespace
+
 std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path.string() + ": cannot read transcript");
-    const bool align = path.extension() == ".align";
-    const double unit = align ? 1.0 / kAlignTicksPerSecond : 1.0;
-    std::vector<TimedLabel> out;
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        std::istringstream s(line);
-        double a = 0, b = 0;
-        std::string label, extra;
-        const std::string where = path.string() + ":" + std::to_string(number) + ": ";
-        if (!(s >> a >> b >> label))
-            throw InvalidInput(where + "expected `start end label`" +
-                               (align ? " (times in 1/25000 s)" : " (times in seconds)") + ", got '" + line + "'");
-        if (s >> extra) throw InvalidInput(where + "expected `start end label`, got more fields: '" + line + "'");
-        if (!(b >= a)) throw InvalidInput(where + "end time before start time");
-        TimedLabel t{a * unit, b * unit, to_lower_ascii(label)};
-        if (!out.empty() && t.start_s + 1e-9 < out.back().start_s)
-            throw InvalidInput(where + "times go backwards (labels must be in time order)");
-        out.push_back(t);
-    }
-    if (out.empty()) throw InvalidInput(path.string() + ": transcript has no labels");
-    return out;
+    return lowered_labels(path, nullptr);
+}
+
+std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
+                                            LabelKind kind,
+                                            const std::filesystem::path& dictionary) {
+    bool file_words = false;
+    const auto labels = lowered_labels(path, &file_words);
+    bool words = kind == LabelKind::Words;
+    if (kind == LabelKind::Auto)
+        words = file_words || !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
+                    return is_arpabet(l.label) || is_silence(l.label);
+                });
+    return words ? expand_to_phones(labels, PronouncingDictionary::read(dictionary))
+                 : phones_as_given(labels);
 }
 
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {

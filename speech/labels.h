@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "speech/phone_table.h"
 #include "speech/pronouncing_dictionary.h"
 
 namespace oris::speech {
@@ -23,22 +24,13 @@ struct TimedLabel {
 //! Units of a GRID .align file: 1/1000 of a 25 fps video frame.
 inline constexpr double kAlignTicksPerSecond = 25000.0;
 
-//! Reads a transcript, one `start end label` a line (spaces or tabs; blank lines and lines
-//! starting with # skipped). `.align` files are in kAlignTicksPerSecond units, anything else in
-//! seconds. Labels are lowercased. \throw oris::IoError when the file cannot be read;
-//! oris::InvalidInput naming file and line for a malformed line, end < start, or times that go
-//! backwards.
+//! The labels of a transcript (any format read_transcript reads, speech/transcript.h), lower
+//! case. \throw oris::IoError when the file cannot be read; oris::InvalidInput naming file and line
+//! for a malformed line, end < start, overlapping labels, or a transcript without labels.
 std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path);
 
 //! True for the silence labels of GRID, TIMIT and Sphinx alignments: sil, sp, pau, h#, #.
 bool is_silence(const std::string& label);
-
-//! The 39 ARPAbet phones of the CMU dictionary (and of pocketsphinx's US-English model),
-//! lowercase, without stress.
-inline constexpr std::array<std::string_view, 39> kArpabetPhones = {
-    "aa", "ae", "ah", "ao", "aw", "ay", "b",  "ch", "d", "dh", "eh", "er", "ey",
-    "f",  "g",  "hh", "ih", "iy", "jh", "k",  "l",  "m", "n",  "ng", "ow", "oy",
-    "p",  "r",  "s",  "sh", "t",  "th", "uh", "uw", "v", "w",  "y",  "z",  "zh"};
 
 //! True for an ARPAbet phone, optionally with a stress digit (aa1, p, ng).
 bool is_arpabet(const std::string& label);
@@ -54,5 +46,16 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
 //! Phones as they are: checks each is ARPAbet or silence, drops stress digits, silence -> "sil".
 //! \throw oris::InvalidInput naming the label that is not a phone.
 std::vector<TimedLabel> phones_as_given(const std::vector<TimedLabel>& labels);
+
+//! What a transcript's labels are: Auto decides (words when the file holds words, as GRID .align
+//! does, or when a label is neither an ARPAbet phone nor silence).
+enum class LabelKind { Auto, Words, Phones };
+
+//! The ARPAbet phone segments of a transcript, for key postures (`oris capture --transcript`):
+//! read as read_timed_labels does, words expanded with the dictionary at `dictionary` (read only
+//! for words), phones as given. \throw as read_timed_labels, expand_to_phones, phones_as_given.
+std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
+                                            LabelKind kind,
+                                            const std::filesystem::path& dictionary);
 
 }  // namespace oris::speech

@@ -40,15 +40,9 @@ struct Tok {
     int first = 0, last = 0;
 };
 
-constexpr std::array<std::string_view, 15> kArpaVowels = {
-    "AA", "AE", "AH", "AO", "AW", "AY", "EH", "ER", "EY", "IH", "IY", "OW", "OY", "UH", "UW"};
-constexpr std::array<std::string_view, 24> kArpaConsonants = {
-    "B",  "CH", "D", "DH", "F",  "G", "HH", "JH", "K", "L", "M", "N",
-    "NG", "P",  "R", "S",  "SH", "T", "TH", "V",  "W", "Y", "Z", "ZH"};
-
 bool tok_is_vowel(const Tok& t) {
-    return std::find(kArpaVowels.begin(), kArpaVowels.end(), t.base) != kArpaVowels.end() ||
-           t.base == "AX" || t.base == "IX" || t.base == "EL" || t.base == "EN";
+    return is_arpabet_vowel(to_lower_ascii(t.base)) || t.base == "AX" || t.base == "IX" ||
+           t.base == "EL" || t.base == "EN";
 }
 
 std::optional<Tok> arpabet_token(std::string_view label, int index) {
@@ -63,10 +57,7 @@ std::optional<Tok> arpabet_token(std::string_view label, int index) {
         t.base = "SIL";
         return t;
     }
-    const bool known =
-        std::find(kArpaVowels.begin(), kArpaVowels.end(), u) != kArpaVowels.end() ||
-        std::find(kArpaConsonants.begin(), kArpaConsonants.end(), u) != kArpaConsonants.end();
-    if (!known) return std::nullopt;
+    if (!arpabet_code(to_lower_ascii(u))) return std::nullopt;
     t.base = u;
     return t;
 }
@@ -74,25 +65,18 @@ std::optional<Tok> arpabet_token(std::string_view label, int index) {
 // TIMIT label -> zero, one or two tokens. Closures are returned as "CL:<stop>".
 std::optional<std::vector<Tok>> timit_tokens(std::string_view label, int index) {
     const std::string l = to_lower_ascii(label);
-    auto one = [&](std::string base) {
-        return std::vector<Tok>{Tok{std::move(base), -1, index, index}};
-    };
-    if (is_pause(l)) return one("SIL");
-    if (l == "epi") return std::vector<Tok>{};
-    if (l == "bcl" || l == "dcl" || l == "gcl" || l == "pcl" || l == "tcl" || l == "kcl")
-        return one("CL:" + upper(l.substr(0, 1)));
-    if (l == "ax" || l == "ax-h") return one("AX");
-    if (l == "ix") return one("IX");
-    if (l == "el") return one("EL");
-    if (l == "en") return one("EN");
-    if (l == "dx") return one("DX");
-    if (l == "q") return one("Q");
-    if (l == "axr" || l == "er") return one("ER");
-    if (l == "ux") return one("UW");
-    if (l == "hv" || l == "hh") return one("HH");
-    if (l == "ng" || l == "eng") return one("NG");
-    if (l == "nx") return one("N");
-    if (l == "em") return std::vector<Tok>{Tok{"AX", -1, index, index}, Tok{"M", -1, index, index}};
+    if (is_pause(l)) return std::vector<Tok>{Tok{"SIL", -1, index, index}};
+    for (const auto& n : kTimitNames) {
+        if (n.name != l) continue;
+        std::vector<Tok> out;
+        std::string_view rest = n.tokens;
+        while (!rest.empty()) {
+            const auto sp = rest.find(' ');
+            out.push_back(Tok{std::string(rest.substr(0, sp)), -1, index, index});
+            rest = sp == std::string_view::npos ? std::string_view{} : rest.substr(sp + 1);
+        }
+        return out;
+    }
     auto t = arpabet_token(l, index);
     if (!t || t->stress >= 0) return std::nullopt;  // TIMIT has no stress digits
     return std::vector<Tok>{*t};
@@ -102,19 +86,10 @@ std::optional<std::vector<Tok>> timit_tokens(std::string_view label, int index) 
 int token_code(const Tok& t) {
     const std::string& b = t.base;
     if (b == "SIL") return 0;
-    if (b == "AX") return code_of("ax");
-    if (b == "IX") return code_of("ix");
-    if (b == "EL") return code_of("el");
-    if (b == "EN") return code_of("en");
-    if (b == "DX") return code_of("dx");
-    if (b == "Q") return code_of("q");
-    if (b == "ER") return code_of("rr");
-    if (b == "HH") return code_of("hx");
-    if (b == "L") return code_of("ll");
-    if (b == "NG") return code_of("nx");
     if (b == "AH" && t.stress == 0) return code_of("ax");
     if (b == "IH" && t.stress == 0) return code_of("ix");
-    return code_of(to_lower_ascii(b));
+    if (const auto c = arpabet_code(to_lower_ascii(b))) return *c;
+    return code_of(to_lower_ascii(b));  // the extras AX IX EL EN DX Q are DECtalk names
 }
 
 std::vector<MappedPhone> apply_context(const std::vector<Tok>& toks, bool word_level) {
@@ -176,123 +151,17 @@ std::vector<MappedPhone> apply_context(const std::vector<Tok>& toks, bool word_l
 
 // ---- espeak-ng en-us mnemonics ---------------------------------------------------------------
 
-struct EspeakName {
-    std::string_view name;
-    std::string_view dectalk;
-};
-
-// en-us phoneme names as espeak-ng prints them with -x (checked against espeak-ng 1.51 output).
-constexpr EspeakName kEspeak[] = {
-    // vowels
-    {"@", "ax"},
-    {"@2", "ax"},
-    {"@5", "ax"},
-    {"@-", "ax"},
-    {"@L", "el"},
-    {"@r", "rr"},
-    {"3", "rr"},
-    {"3:", "rr"},
-    {"a", "ae"},
-    {"a#", "ax"},
-    {"a2", "ax"},
-    {"aa", "ae"},
-    {"A:", "aa"},
-    {"A@", "ar"},
-    {"A", "aa"},
-    {"aI", "ay"},
-    {"aI@", "ay"},
-    {"aI3", "ay"},
-    {"aU", "aw"},
-    {"aU@", "aw"},
-    {"e", "eh"},
-    {"e@", "er"},
-    {"eI", "ey"},
-    {"E", "eh"},
-    {"E2", "eh"},
-    {"E@", "er"},
-    {"i", "iy"},
-    {"i:", "iy"},
-    {"i@", "ir"},
-    {"i@3", "ir"},
-    {"I", "ih"},
-    {"I#", "ix"},
-    {"I2", "ix"},
-    {"0", "aa"},
-    {"0@", "or"},
-    {"O", "ao"},
-    {"O:", "ao"},
-    {"O@", "or"},
-    {"o@", "or"},
-    {"OI", "oy"},
-    {"o", "ow"},
-    {"oU", "ow"},
-    {"oU#", "ow"},
-    {"u", "uw"},
-    {"u:", "uw"},
-    {"u@", "ur"},
-    {"U", "uh"},
-    {"U@", "ur"},
-    {"V", "ah"},
-    // consonants
-    {"p", "p"},
-    {"b", "b"},
-    {"t", "t"},
-    {"d", "d"},
-    {"k", "k"},
-    {"g", "g"},
-    {"f", "f"},
-    {"v", "v"},
-    {"T", "th"},
-    {"D", "dh"},
-    {"s", "s"},
-    {"z", "z"},
-    {"S", "sh"},
-    {"Z", "zh"},
-    {"h", "hx"},
-    {"tS", "ch"},
-    {"dZ", "jh"},
-    {"m", "m"},
-    {"n", "n"},
-    {"N", "nx"},
-    {"l", "ll"},
-    {"L", "el"},
-    {"r", "r"},
-    {"r-", "rx"},
-    {"j", "y"},
-    {"w", "w"},
-    {"W", "w"},
-    {"x", "k"},
-    {"?", "q"},
-    {"t#", "dx"},
-    {"d#", "dx"},
-    {"n-", "en"},
-    {"m-", "m"},
-    {"l-", "el"},
-    {"z#", "z"},
-    {"s2", "s"},
-    // pauses
-    {"_", "_"},
-    {"_:", "_"},
-    {"_!", "_"},
-};
-
 bool is_espeak_mark(char c) {
     return c == '\'' || c == ',' || c == '%' || c == '=' || c == ';' || c == ' ' || c == '|';
 }
 
 std::optional<int> espeak_exact(std::string_view name) {
-    for (const auto& e : kEspeak)
-        if (e.name == name) return code_of(e.dectalk);
+    for (const auto& e : kEspeakNames)
+        if (!e.code.empty() && e.name == name) return code_of(e.code);
     return std::nullopt;
 }
 
 }  // namespace
-
-int viseme_index(std::string_view code) {
-    for (int i = 0; i < kVisemeCount; ++i)
-        if (kVisemeCodes[static_cast<std::size_t>(i)] == code) return i;
-    return -1;
-}
 
 PhoneSet parse_phone_set(std::string_view name) {
     const std::string l = to_lower_ascii(name);
@@ -405,11 +274,11 @@ std::vector<int> espeak_to_dectalk(std::string_view s) {
         }
         std::size_t best = 0;
         int code = -1;
-        for (const auto& e : kEspeak) {
+        for (const auto& e : kEspeakNames) {
             const auto len = e.name.size();
-            if (len > best && s.substr(i, len) == e.name) {
+            if (!e.code.empty() && len > best && s.substr(i, len) == e.name) {
                 best = len;
-                code = code_of(e.dectalk);
+                code = code_of(e.code);
             }
         }
         if (best == 0)
@@ -421,34 +290,17 @@ std::vector<int> espeak_to_dectalk(std::string_view s) {
     return out;
 }
 
-bool is_vowel(int code) {
-    return (code >= 1 && code <= 23) || code == code_of("el") || code == code_of("en");
-}
+bool is_vowel(int code) { return code >= 0 && code < kVisemeCount && phone_row(code).vowel; }
 
 std::optional<char> perceptual_class(int code) {
-    if (code < 0 || code >= kVisemeCount) return std::nullopt;
-    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
-    if (c == "p" || c == "b" || c == "m") return 'a';
-    if (c == "w") return 'b';
-    if (c == "f" || c == "v") return 'c';
-    if (c == "ae" || c == "eh" || c == "ih") return 'd';
-    if (c == "ow") return 'e';
-    if (c == "r" || c == "rx") return 'f';
-    if (c == "ao") return 'g';
-    if (c == "sh" || c == "zh" || c == "z") return 'h';
-    return std::nullopt;
+    if (code < 0 || code >= kVisemeCount || phone_row(code).table2 == 0) return std::nullopt;
+    return phone_row(code).table2;
 }
 
 std::optional<int> meta_viseme(int code) {
-    // MODEL.md 8.1, Meta column, in DECtalk code order. -1: context-dependent (hx, q).
-    static constexpr std::array<std::string_view, kVisemeCount> kMeta = {
-        "sil", "ih", "ih", "E",  "E",  "aa", "aa", "aa", "aa", "aa", "oh", "oh", "oh", "ou",
-        "ou",  "RR", "ou", "aa", "ih", "ih", "E",  "aa", "oh", "ou", "ou", "ih", "RR", "nn",
-        "",    "RR", "nn", "PP", "nn", "kk", "nn", "DD", "nn", "FF", "FF", "TH", "TH", "SS",
-        "SS",  "CH", "CH", "PP", "PP", "DD", "DD", "kk", "kk", "DD", "DD", "",   "CH", "CH"};
     if (code < 0 || code >= kVisemeCount) return std::nullopt;
-    const std::string_view m = kMeta[static_cast<std::size_t>(code)];
-    if (m.empty()) return std::nullopt;
+    const std::string_view m = phone_row(code).meta;
+    if (m.empty()) return std::nullopt;  // hx, q: context-dependent
     for (int i = 0; i < kMetaVisemeCount; ++i)
         if (kMetaVisemeNames[static_cast<std::size_t>(i)] == m) return i;
     return std::nullopt;

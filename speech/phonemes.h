@@ -1,7 +1,8 @@
 #pragma once
-//! \file Phoneme sets and their mappings (MODEL.md 8.1, 8.2, 9): ARPAbet/CMU, TIMIT and espeak-ng
-//! phoneme names to the 56 DECtalk codes of the viseme library, and DECtalk codes to the paper's
-//! eight Table 2 perceptual classes and to the 15 Meta/Oculus visemes.
+//! \file Phoneme sets and their mappings (docs/model.md 8.1, 8.2, 9): ARPAbet/CMU, TIMIT and
+//! espeak-ng phoneme names to the 56 DECtalk codes of the viseme library, and DECtalk codes to the
+//! paper's eight Table 2 perceptual classes and to the 15 Meta/Oculus visemes, all read from the
+//! one phone table (speech/phone_table.h).
 //!
 //! DECtalk codes are indices into kVisemeCodes (0 = "_", silence / pause).
 
@@ -12,19 +13,9 @@
 #include <string_view>
 #include <vector>
 
+#include "speech/phone_table.h"
+
 namespace oris::speech {
-
-inline constexpr int kVisemeCount = 56;
-
-//! DECtalk US-English phoneme codes 0..55 (MODEL.md 8.1); code 0 "_" is silence / pause.
-inline constexpr std::array<std::string_view, kVisemeCount> kVisemeCodes = {
-    "_",  "iy", "ih", "ey", "eh", "ae", "aa", "ay", "aw", "ah", "ao", "ow", "oy", "uh",
-    "uw", "rr", "yu", "ax", "ix", "ir", "er", "ar", "or", "ur", "w",  "y",  "r",  "ll",
-    "hx", "rx", "lx", "m",  "n",  "nx", "el", "dz", "en", "f",  "v",  "th", "dh", "s",
-    "z",  "sh", "zh", "p",  "b",  "t",  "d",  "k",  "g",  "dx", "tx", "q",  "ch", "jh"};
-
-//! Index of a DECtalk code ("aa") or -1.
-int viseme_index(std::string_view code);
 
 enum class PhoneSet {
     Arpabet,  //!< CMU dictionary / ARPAbet ("AA1", "HH"); case-insensitive, stress digits ignored

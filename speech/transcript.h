@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "speech/labels.h"
 #include "speech/phonemes.h"
 #include "speech/pronouncing_dictionary.h"
 
@@ -65,6 +66,18 @@ struct TranscriptOptions {
 //! line (`a.lab:3: end 1200000 before start 1500000`), or for JSON the field.
 PhonemeTimeline read_transcript(const std::filesystem::path& path,
                                 const TranscriptOptions& options = {});
+
+//! The labels of a transcript as written, before any phone mapping: the phones tier (or the only
+//! tier), or the words tier when there is no other; `words` says the file holds words (GRID
+//! .align, a TextGrid or MFA file with only a words tier). Read by the same format readers as
+//! read_transcript, with the same checks of the times. \throw as read_transcript; oris::InvalidInput
+//! for Rhubarb mouth shapes, which are not phones.
+struct TranscriptLabels {
+    std::vector<TimedLabel> labels;
+    bool words = false;
+};
+TranscriptLabels read_transcript_labels(const std::filesystem::path& path,
+                                        std::optional<TranscriptFormat> format = {});
 
 //! Parses transcript text; `name` prefixes error messages.
 PhonemeTimeline parse_transcript(const std::string& text,

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -140,6 +141,24 @@ TEST(KeyPostures, Rules) {
     EXPECT_EQ(key_rule("w"), KeyRule::MinWidth);
     EXPECT_EQ(key_rule("iy"), KeyRule::MaxWidth);
     EXPECT_EQ(key_rule("t"), KeyRule::Middle);
+}
+
+// The key rule before the phone table, as a reference: it is now the rule of the phone's lip class.
+KeyRule old_key_rule(const std::string& p) {
+    auto in = [&](std::initializer_list<const char*> set) {
+        return std::any_of(set.begin(), set.end(), [&](const char* s) { return p == s; });
+    };
+    if (in({"p", "b", "m", "f", "v"})) return KeyRule::MinOpenness;
+    if (in({"aa", "ae", "ah", "ao", "aw", "ay", "eh", "er"})) return KeyRule::MaxOpenness;
+    if (in({"w", "uw", "uh", "ow", "oy", "r", "sh", "zh", "ch", "jh"})) return KeyRule::MinWidth;
+    if (in({"iy", "ih", "ey", "y"})) return KeyRule::MaxWidth;
+    return KeyRule::Middle;
+}
+
+TEST(KeyPostures, RuleOfEveryArpabetPhoneIsItsLipClassRule) {
+    for (const auto p : kArpabetPhones) EXPECT_EQ(key_rule(std::string(p)), old_key_rule(std::string(p))) << p;
+    EXPECT_EQ(key_rule("sil"), KeyRule::Middle);
+    EXPECT_EQ(key_rule("xx"), KeyRule::Middle);
 }
 
 }  // namespace

@@ -32,6 +32,7 @@ Run oris(const std::string& args) { return sh(std::string(ORIS_BINARY) + " " + a
 
 const std::string kSamples = ORIS_SAMPLES_DIR;
 const std::string kData = std::string(ORIS_TEST_DATA_DIR) + "/library/";
+const std::string kTranscripts = std::string(ORIS_TEST_DATA_DIR) + "/speech/";
 const std::string kRig = kSamples + "/makehuman/rig.json";
 //! Stored targets against freshly measured ones: equal but for floating-point noise.
 constexpr double kTargetTolMm = 1e-6;
@@ -129,7 +130,7 @@ TEST(LibraryCli, PoseAndSheets) {
 TEST(LibraryCli, AnimateWritesAPlayableMp4WithTheRightFrames) {
     const std::string mp4 = (work() / "grid.mp4").string(), csv = (work() / "grid.csv").string(),
                       plot = (work() / "grid.png").string();
-    auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
                   "bbaf2n.align --audio " + wav() +
                   " --emotion happiness:0.5 --fps 25 --mode coarticulate -o " + mp4 + " --curves " +
                   csv + " --plot " + plot + " --json");
@@ -167,28 +168,28 @@ TEST(LibraryCli, AnimateWritesAPlayableMp4WithTheRightFrames) {
 }
 
 TEST(LibraryCli, AnimateErrorsNameTheFileAndLine) {
-    auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
                   "bad_overlap.lab --curves " + (work() / "x.csv").string());
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("bad_overlap.lab:3:"), std::string::npos) << r.err;
-    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
              "hello.lab --emotion joy:1 --curves " + (work() / "x.csv").string());
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("joy"), std::string::npos);
     EXPECT_FALSE(fs::exists(work() / "x.csv"));
-    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
              "hello.lab --emotion-track " + kData + "bad_emotion_track.tsv --curves " +
              (work() / "x.csv").string());
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("bad_emotion_track.tsv:2:"), std::string::npos) << r.err;
-    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
              "hello.lab");
     EXPECT_EQ(r.code, 1);  // nothing to write
 }
 
 TEST(LibraryCli, AnimateSilenceOnlyMeshesAreTheRestMesh) {
     const fs::path dir = work() / "meshes";
-    const auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kData +
+    const auto r = oris("animate --library " + kLib + " --rig " + kRig + " --transcript " + kTranscripts +
                         "silence.lab --fps 5 --meshes " + dir.string() + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["frames"], 5);

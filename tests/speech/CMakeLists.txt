@@ -1,6 +1,7 @@
 # speech_test: the phone table and mappings, transcript formats, forced alignment and the speech
 # commands (say, align, sync) end to end.
 add_executable(speech_test
+  phone_table_test.cpp
   phonemes_test.cpp
   transcript_test.cpp
   align_test.cpp)

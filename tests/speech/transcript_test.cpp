@@ -8,6 +8,8 @@
 #include <filesystem>
 
 #include "library/viseme_library.h"
+#include "rig/vocab/text.h"
+#include "speech/formats/formats.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::speech {
@@ -19,7 +21,7 @@ namespace fs = std::filesystem;
 constexpr double kTsvTimeTolS = 1e-6;
 constexpr double kGridTimeTolS = 0.5 / 25000.0 + 1e-9;
 
-fs::path data(const std::string& f) { return fs::path(ORIS_TEST_DATA_DIR) / "library" / f; }
+fs::path data(const std::string& f) { return fs::path(ORIS_TEST_DATA_DIR) / "speech" / f; }
 
 TranscriptOptions with_format(TranscriptFormat f) {
     TranscriptOptions o;
@@ -291,6 +293,63 @@ TEST(Transcript, SilenceOnly) {
     const auto t = read_transcript(data("silence.lab"));
     for (const auto& p : t.phones) EXPECT_EQ(p.code, 0);
     EXPECT_NEAR(t.end_s(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace oris::speech
+
+namespace oris::speech {
+namespace {
+
+// Every format of the registry: write a timeline, read it back, the same timeline (Rhubarb
+// formats: the same mouth shapes, a shape standing for its code).
+TEST(Transcript, EveryRegisteredFormatRoundTrips) {
+    const auto original = read_transcript(data("hello_long.TextGrid"));
+    for (const auto& c : formats::transcript_formats()) {
+        const bool shapes =
+            c.format == TranscriptFormat::RhubarbTsv || c.format == TranscriptFormat::RhubarbJson;
+        TranscriptOptions o;
+        o.level = TranscriptLevel::Phones;
+        if (!shapes) o.phone_set = PhoneSet::Dectalk;
+        EXPECT_EQ(parse_transcript_format(c.name), c.format) << c.name;
+        const auto back = parse_transcript(format_transcript(original, c.format), "w", c.format, o);
+        const double tol = c.format == TranscriptFormat::GridAlign ? kGridTimeTolS : kTsvTimeTolS;
+        ASSERT_GE(back.phones.size(), original.phones.size()) << c.name;
+        ASSERT_LE(back.phones.size(), original.phones.size() + (shapes ? 1 : 0)) << c.name;
+        for (std::size_t i = 0; i < original.phones.size(); ++i) {
+            const int expect =
+                shapes ? *rhubarb_shape_code(std::string(1, rhubarb_shape(original.phones[i].code)))
+                       : original.phones[i].code;
+            EXPECT_EQ(back.phones[i].code, expect) << c.name << " " << i;
+            EXPECT_NEAR(back.phones[i].start_s, original.phones[i].start_s, tol) << c.name;
+            EXPECT_NEAR(back.phones[i].end_s, original.phones[i].end_s, tol) << c.name;
+        }
+        for (const auto e : c.extensions) {
+            if (e.empty()) continue;
+            std::string file = "x";
+            file.append(e);
+            EXPECT_EQ(format_from_path(file), c.format) << e;
+        }
+    }
+}
+
+// The labels entry point reads every format as written (capture's reader).
+TEST(Transcript, LabelsOfEveryFormat) {
+    const auto lab = read_transcript_labels(data("hello.lab"));
+    EXPECT_FALSE(lab.words);
+    ASSERT_FALSE(lab.labels.empty());
+    const auto grid = read_transcript_labels(data("hello_long.TextGrid"));
+    EXPECT_FALSE(grid.words) << "the phones tier";
+    EXPECT_EQ(grid.labels.size(), lab.labels.size());
+    for (std::size_t i = 0; i < lab.labels.size(); ++i) {
+        EXPECT_NEAR(grid.labels[i].start_s, lab.labels[i].start_s, kTsvTimeTolS);
+        // TextGrid writes silence as an empty interval
+        const std::string g = grid.labels[i].label.empty() ? "sil" : to_lower_ascii(grid.labels[i].label);
+        EXPECT_EQ(g, to_lower_ascii(lab.labels[i].label)) << i;
+    }
+    EXPECT_TRUE(read_transcript_labels(data("bbaf2n.align")).words);
+    EXPECT_THROW(read_transcript_labels(data("hello_rhubarb.json")), InvalidInput);
+    EXPECT_THROW(read_transcript_labels(data("bad_overlap.lab")), InvalidInput);
 }
 
 }  // namespace

@@ -8,14 +8,12 @@
 
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
+#include "speech/phonemes.h"
 #include "speech/transcript.h"
 
 namespace oris::speech {
 
-bool is_silence(const std::string& label) {
-    const std::string l = to_lower_ascii(label);
-    return l == "sil" || l == "sp" || l == "pau" || l == "h#" || l == "#" || l == "<sil>";
-}
+bool is_silence(const std::string& label) { return is_pause_label(label); }
 
 std::string plain_phone(const std::string& phone) {
     std::string p = to_lower_ascii(phone);

@@ -29,7 +29,7 @@ inline constexpr double kAlignTicksPerSecond = 25000.0;
 //! for a malformed line, end < start, overlapping labels, or a transcript without labels.
 std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path);
 
-//! True for the silence labels of GRID, TIMIT and Sphinx alignments: sil, sp, pau, h#, #.
+//! True for a pause label: is_pause_label (speech/phonemes.h), the one silence set.
 bool is_silence(const std::string& label);
 
 //! True for an ARPAbet phone, optionally with a stress digit (aa1, p, ng).

@@ -25,10 +25,6 @@ int code_of(std::string_view dectalk) {
     return i;
 }
 
-bool is_pause(std::string_view lowered) {
-    return lowered.empty() || lowered == "_" || lowered == "sil" || lowered == "sp" ||
-           lowered == "pau" || lowered == "h#" || lowered == "#" || lowered == "spn";
-}
 
 // ---- a common token form for ARPAbet and TIMIT, on which the context rules run -------------
 
@@ -53,7 +49,7 @@ std::optional<Tok> arpabet_token(std::string_view label, int index) {
         t.stress = u.back() - '0';
         u.pop_back();
     }
-    if (is_pause(to_lower_ascii(u))) {
+    if (is_pause_label(to_lower_ascii(u))) {
         t.base = "SIL";
         return t;
     }
@@ -65,7 +61,7 @@ std::optional<Tok> arpabet_token(std::string_view label, int index) {
 // TIMIT label -> zero, one or two tokens. Closures are returned as "CL:<stop>".
 std::optional<std::vector<Tok>> timit_tokens(std::string_view label, int index) {
     const std::string l = to_lower_ascii(label);
-    if (is_pause(l)) return std::vector<Tok>{Tok{"SIL", -1, index, index}};
+    if (is_pause_label(l)) return std::vector<Tok>{Tok{"SIL", -1, index, index}};
     for (const auto& n : kTimitNames) {
         if (n.name != l) continue;
         std::vector<Tok> out;
@@ -163,6 +159,11 @@ std::optional<int> espeak_exact(std::string_view name) {
 
 }  // namespace
 
+bool is_pause_label(std::string_view label) {
+    const std::string l = to_lower_ascii(label);
+    return std::find(kPauseLabels.begin(), kPauseLabels.end(), l) != kPauseLabels.end();
+}
+
 PhoneSet parse_phone_set(std::string_view name) {
     const std::string l = to_lower_ascii(name);
     if (l == "arpabet" || l == "cmu") return PhoneSet::Arpabet;
@@ -196,7 +197,7 @@ std::optional<int> map_phone(std::string_view label, PhoneSet set) {
         }
         case PhoneSet::Dectalk: {
             const std::string l = to_lower_ascii(label);
-            if (is_pause(l)) return 0;
+            if (is_pause_label(l)) return 0;
             const int i = viseme_index(l);
             if (i < 0) return std::nullopt;
             return i;

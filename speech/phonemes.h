@@ -25,6 +25,14 @@ enum class PhoneSet {
     Dectalk,  //!< DECtalk codes themselves ("aa", "_"); also accepts "sil"/"pau"/"sp"
 };
 
+//! The pause labels of every phone set and transcript tool, lower case: the one silence set
+//! (docs/model.md 8.2). "" and "_" (DECtalk), sil sp spn (CMU/Sphinx/MFA), pau h# (TIMIT), #,
+//! <sil> sil> <eps> <unk> (decoders' fillers).
+inline constexpr std::array<std::string_view, 12> kPauseLabels = {
+    "", "_", "sil", "sp", "spn", "pau", "h#", "#", "<sil>", "sil>", "<eps>", "<unk>"};
+//! True for a pause label (case-insensitive): it maps to code 0.
+bool is_pause_label(std::string_view label);
+
 //! Parses "arpabet" / "cmu", "timit", "espeak", "dectalk". \throw oris::InvalidInput otherwise.
 PhoneSet parse_phone_set(std::string_view name);
 

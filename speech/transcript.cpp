@@ -22,11 +22,6 @@ using formats::where;
 constexpr double kGapFillS = 1e-6;  // gaps shorter than this are rounding, not silence
 constexpr double kOverlapTolS = 1e-6;
 
-bool is_pause_word(std::string_view w) {
-    const std::string l = to_lower_ascii(w);
-    return l.empty() || l == "sil" || l == "sp" || l == "<sil>" || l == "sil>" || l == "pau" ||
-           l == "<eps>" || l == "_" || l == "h#" || l == "spn" || l == "<unk>";
-}
 
 // ---- from raw labels to DECtalk phones -------------------------------------------------------
 
@@ -44,7 +39,7 @@ SetVote vote_set(const std::vector<Raw>& raws) {
     for (PhoneSet s : {PhoneSet::Arpabet, PhoneSet::Timit, PhoneSet::Espeak, PhoneSet::Dectalk}) {
         SetVote v{s, 0, 0};
         for (const auto& r : raws) {
-            if (is_pause_word(r.label)) continue;
+            if (is_pause_label(r.label)) continue;
             ++v.total;
             if (map_phone(r.label, s)) ++v.known;
         }
@@ -126,7 +121,7 @@ PhonemeTimeline phones_from_raw(const std::vector<Raw>& raws,
                                 const std::string& name) {
     if (!set) set = vote_set(raws).set;  // the offending labels are reported below
     for (const auto& r : raws)
-        if (!is_pause_word(r.label) && !map_phone(r.label, *set))
+        if (!is_pause_label(r.label) && !map_phone(r.label, *set))
             throw InvalidInput(raw_where(name, r) + ": '" + r.label + "' is not a " +
                                set_name(*set) + " phone");
     PhonemeTimeline tl;
@@ -138,7 +133,7 @@ PhonemeTimeline phones_from_raw(const std::vector<Raw>& raws,
         run.clear();
     };
     for (const auto& r : raws) {
-        if (is_pause_word(r.label)) {
+        if (is_pause_label(r.label)) {
             flush();
             tl.phones.push_back({r.start, r.end, 0, r.label});
             continue;
@@ -218,7 +213,7 @@ PhonemeTimeline expand_words(const std::vector<TimedWord>& words,
         const std::string at = where(name, w.line);
         if (w.end_s < w.start_s)
             throw InvalidInput(at + ": word '" + w.word + "' ends before it starts");
-        if (is_pause_word(w.word)) {
+        if (is_pause_label(w.word)) {
             tl.phones.push_back({w.start_s, w.end_s, 0, w.word});
             continue;
         }
@@ -274,7 +269,7 @@ PhonemeTimeline parse_transcript(const std::string& text,
                 std::size_t known = 0, total = 0;
                 if (set) {
                     for (const auto& r : raw.phones) {
-                        if (is_pause_word(r.label)) continue;
+                        if (is_pause_label(r.label)) continue;
                         ++total;
                         known += map_phone(r.label, *set).has_value();
                     }

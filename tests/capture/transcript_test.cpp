@@ -58,6 +58,24 @@ TEST(Transcript, BadLinesNameFileAndLine) {
     EXPECT_THROW(phones_as_given(read_timed_labels(write_temp("w.tsv", "0 1 hello\n"))), InvalidInput);
 }
 
+TEST(Transcript, ReadsEveryFormatAnimateReads) {
+    const auto speech = std::filesystem::path(ORIS_TEST_DATA_DIR) / "speech";
+    const auto lab = read_phone_segments(speech / "hello.lab", LabelKind::Auto, kDefaultDictionaryPath);
+    const auto grid = read_phone_segments(speech / "hello_long.TextGrid", LabelKind::Auto, kDefaultDictionaryPath);
+    ASSERT_FALSE(lab.empty());
+    ASSERT_EQ(grid.size(), lab.size());
+    for (std::size_t i = 0; i < lab.size(); ++i) {
+        EXPECT_EQ(grid[i].label, lab[i].label) << i;
+        EXPECT_NEAR(grid[i].start_s, lab[i].start_s, 1e-6) << i;
+    }
+    EXPECT_EQ(lab[1].label, "hh") << "ARPAbet phones without stress";
+    // a GRID .align is words, expanded with the dictionary
+    const auto words = read_phone_segments(kData / "swwp2s.align", LabelKind::Auto, kDefaultDictionaryPath);
+    EXPECT_EQ(words.size(), 18u);
+    EXPECT_THROW(read_phone_segments(speech / "hello_rhubarb.json", LabelKind::Auto, kDefaultDictionaryPath),
+                 InvalidInput);
+}
+
 TEST(Dictionary, ExpandsWordsWithSharedTimes) {
     const auto dict = PronouncingDictionary::read(kDefaultDictionaryPath);
     EXPECT_GT(dict.size(), 100000u);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "speech/align.h"
+#include "speech/labels.h"
 #include "speech/phonemes.h"
 #include "speech/transcript.h"
 
@@ -204,6 +205,17 @@ TEST(PhoneTable, OneEspeakTableGivesBothOldTables) {
             EXPECT_TRUE(arpabet_code(p)) << e.name << " -> " << p;
         }
     }
+}
+
+TEST(PhoneTable, OneSilenceSet) {
+    for (const auto l : kPauseLabels) {
+        EXPECT_TRUE(is_pause_label(l)) << l;
+        EXPECT_TRUE(is_silence(std::string(l))) << l;
+        for (auto set : {PhoneSet::Arpabet, PhoneSet::Timit, PhoneSet::Dectalk})
+            EXPECT_EQ(map_phone(l, set), 0) << l;
+    }
+    EXPECT_TRUE(is_pause_label("SIL"));
+    EXPECT_FALSE(is_pause_label("s"));
 }
 
 }  // namespace

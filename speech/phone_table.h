@@ -187,7 +187,7 @@ inline constexpr TimitName kTimitNames[] = {
 
 //! An espeak-ng en-us phoneme mnemonic as `espeak-ng -x` prints it (checked against espeak-ng
 //! 1.51), with the DECtalk code that shows it and the ARPAbet phones (space separated) the aligner
-//! gives it. code "": not mapped to a DECtalk code; arpabet "": no ARPAbet phone (pauses).
+//! gives it. arpabet "": no ARPAbet phone (pauses).
 struct EspeakName {
     std::string_view name;
     std::string_view code;
@@ -232,7 +232,7 @@ inline constexpr EspeakName kEspeakNames[] = {
     {"0@", "or", "aa r"},
     {"O", "ao", "ao"},
     {"O:", "ao", "ao"},
-    {"O2", "", "ao"},
+    {"O2", "ao", "ao"},
     {"O@", "or", "ao r"},
     {"o@", "or", "ao r"},
     {"OI", "oy", "oy"},
@@ -282,7 +282,7 @@ inline constexpr EspeakName kEspeakNames[] = {
     {"l-", "el", "ah l"},
     {"z#", "z", "z"},
     {"s2", "s", "s"},
-    {"t2", "", "t"},
+    {"t2", "t", "t"},
     // pauses
     {"_", "_", ""},
     {"_:", "_", ""},

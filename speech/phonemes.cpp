@@ -153,7 +153,7 @@ bool is_espeak_mark(char c) {
 
 std::optional<int> espeak_exact(std::string_view name) {
     for (const auto& e : kEspeakNames)
-        if (!e.code.empty() && e.name == name) return code_of(e.code);
+        if (e.name == name) return code_of(e.code);
     return std::nullopt;
 }
 
@@ -277,7 +277,7 @@ std::vector<int> espeak_to_dectalk(std::string_view s) {
         int code = -1;
         for (const auto& e : kEspeakNames) {
             const auto len = e.name.size();
-            if (!e.code.empty() && len > best && s.substr(i, len) == e.name) {
+            if (len > best && s.substr(i, len) == e.name) {
                 best = len;
                 code = code_of(e.code);
             }

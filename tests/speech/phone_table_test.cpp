@@ -198,8 +198,9 @@ TEST(PhoneTable, OneEspeakTableGivesBothOldTables) {
     std::set<std::string_view> names;
     for (const auto& e : kEspeakNames) {
         EXPECT_TRUE(names.insert(e.name).second) << "twice: " << e.name;
-        if (!e.code.empty()) {
-            EXPECT_GE(viseme_index(e.code), 0) << e.name;
+        EXPECT_GE(viseme_index(e.code), 0) << e.name << ": every espeak-ng name has a DECtalk code";
+        if (e.code != "_") {
+            EXPECT_FALSE(e.arpabet.empty()) << e.name << ": and ARPAbet phones";
         }
         for (const auto& p : words_of(e.arpabet)) {
             EXPECT_TRUE(arpabet_code(p)) << e.name << " -> " << p;

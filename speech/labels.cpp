@@ -56,6 +56,18 @@ std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
                  : phones_as_given(labels);
 }
 
+std::vector<double> phone_boundaries(double start_s, double end_s, const std::vector<std::string>& phones) {
+    auto weight = [](const std::string& p) { return is_arpabet_vowel(plain_phone(p)) ? kVowelShare : 1.0; };
+    double total = 0;
+    for (const auto& p : phones) total += weight(p);
+    std::vector<double> b{start_s};
+    for (std::size_t i = 0; i < phones.size(); ++i) {
+        const double share = weight(phones[i]) / total;
+        b.push_back(i + 1 == phones.size() ? end_s : b.back() + share * (end_s - start_s));
+    }
+    return b;
+}
+
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {
     std::vector<TimedLabel> out;
     for (const auto& w : words) {
@@ -69,11 +81,8 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
             s << "transcript: word '" << w.label << "' at " << w.start_s << " s is not in the pronouncing dictionary";
             throw InvalidInput(s.str());
         }
-        const double step = (w.end_s - w.start_s) / static_cast<double>(phones->size());
-        for (std::size_t i = 0; i < phones->size(); ++i)
-            out.push_back({w.start_s + step * static_cast<double>(i),
-                           i + 1 == phones->size() ? w.end_s : w.start_s + step * static_cast<double>(i + 1),
-                           (*phones)[i]});
+        const auto b = phone_boundaries(w.start_s, w.end_s, *phones);
+        for (std::size_t i = 0; i < phones->size(); ++i) out.push_back({b[i], b[i + 1], (*phones)[i]});
     }
     return out;
 }

@@ -38,8 +38,19 @@ bool is_arpabet(const std::string& label);
 //! Lowercase ARPAbet without the stress digit ("AH0" -> "ah").
 std::string plain_phone(const std::string& phone);
 
-//! Expands words into phones: each word's interval is shared equally among its phones (the
-//! dictionary gives no timing within a word); silences stay, labelled "sil".
+//! The one word-to-phone timing policy (docs/model.md 8.2): a word's phones share its interval
+//! (the dictionary gives no timing within a word), a vowel taking kVowelShare times a consonant's
+//! share. Both `oris capture --transcript` (ARPAbet segments, expand_to_phones) and `oris animate`
+//! (DECtalk phones, expand_words in speech/transcript.h, each phone merged from several ARPAbet
+//! phones spanning their union) cut words with it, so their phone boundaries coincide.
+inline constexpr double kVowelShare = 1.5;
+
+//! The boundaries of a word's ARPAbet phones (with or without stress digits) under the timing
+//! policy: phones.size() + 1 times from start_s to end_s (both exact).
+std::vector<double> phone_boundaries(double start_s, double end_s, const std::vector<std::string>& phones);
+
+//! Expands words into phones with the timing policy (phone_boundaries); silences stay, labelled
+//! "sil".
 //! \throw oris::InvalidInput naming the word (and its time) when it is not in the dictionary.
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict);
 

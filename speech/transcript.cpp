@@ -226,17 +226,14 @@ PhonemeTimeline expand_words(const std::vector<TimedWord>& words,
         } catch (const InvalidInput& e) {
             throw InvalidInput(at + ": word '" + w.word + "': " + e.what());
         }
-        double total = 0;
-        for (const auto& m : mapped) total += is_vowel(m.code) ? kVowelShare : 1.0;
-        double t = w.start_s;
+        const auto b = phone_boundaries(w.start_s, w.end_s, *phones);
         for (std::size_t i = 0; i < mapped.size(); ++i) {
-            const double share = (is_vowel(mapped[i].code) ? kVowelShare : 1.0) / total;
-            const double end = i + 1 == mapped.size() ? w.end_s : t + share * (w.end_s - w.start_s);
+            const double t = b[static_cast<std::size_t>(mapped[i].first)];
+            const double end = b[static_cast<std::size_t>(mapped[i].last) + 1];
             std::string label;
             for (int k = mapped[i].first; k <= mapped[i].last; ++k)
                 label += (label.empty() ? "" : " ") + (*phones)[static_cast<std::size_t>(k)];
             tl.phones.push_back({t, end, mapped[i].code, label});
-            t = end;
         }
     }
     return tl;

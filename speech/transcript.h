@@ -97,10 +97,11 @@ std::string format_transcript(const PhonemeTimeline& timeline, TranscriptFormat 
 char rhubarb_shape(int code);
 std::optional<int> rhubarb_shape_code(std::string_view shape);
 
-//! Builds a timeline from timed words: each word's phones share its interval, vowels taking
-//! kVowelShare times a consonant's share. Pause words (sil, sp, "", <sil>) give silence.
-//! \throw oris::InvalidInput naming the word for one the dictionary does not have.
-inline constexpr double kVowelShare = 1.5;
+//! Builds a timeline from timed words with the timing policy (phone_boundaries, speech/labels.h):
+//! the word's ARPAbet phones share its interval, vowels weighted kVowelShare; a DECtalk phone
+//! merged from several ARPAbet phones (IH R -> ir, Y UW -> yu) spans the union of theirs. Pause
+//! words give silence. \throw oris::InvalidInput naming the word for one the dictionary does not
+//! have.
 struct TimedWord {
     double start_s = 0, end_s = 0;
     std::string word;

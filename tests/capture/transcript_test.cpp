@@ -87,7 +87,9 @@ TEST(Dictionary, ExpandsWordsWithSharedTimes) {
     ASSERT_EQ(phones.size(), 18u);
     EXPECT_EQ(phones[7].label, "w");
     EXPECT_NEAR(phones[7].start_s, 1.09, kTimeTol);
-    EXPECT_NEAR(phones[7].end_s, 1.09 + 0.13 / 3, kTimeTol);
+    // w ih dh: the vowel takes kVowelShare shares to each consonant's one (the timing policy)
+    EXPECT_NEAR(phones[7].end_s, 1.09 + 0.13 / (2 + kVowelShare), kTimeTol);
+    EXPECT_NEAR(phones[8].end_s, 1.09 + 0.13 * (1 + kVowelShare) / (2 + kVowelShare), kTimeTol);
     EXPECT_EQ(phones[10].label, "p");
     EXPECT_NEAR(phones[10].start_s, 1.22, kTimeTol);
     EXPECT_NEAR(phones[11].end_s, 1.44, kTimeTol);

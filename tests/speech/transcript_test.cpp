@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -350,6 +351,55 @@ TEST(Transcript, LabelsOfEveryFormat) {
     EXPECT_TRUE(read_transcript_labels(data("bbaf2n.align")).words);
     EXPECT_THROW(read_transcript_labels(data("hello_rhubarb.json")), InvalidInput);
     EXPECT_THROW(read_transcript_labels(data("bad_overlap.lab")), InvalidInput);
+}
+
+}  // namespace
+}  // namespace oris::speech
+
+namespace oris::speech {
+namespace {
+
+// The one timing policy: capture's ARPAbet segments and animate's DECtalk phones of the same words
+// put every boundary at the same place; a merged DECtalk phone spans exactly its inputs' segments.
+TEST(Transcript, CaptureAndAnimateCutWordsAtTheSameBoundaries) {
+    const auto& dict = PronouncingDictionary::cmu();
+    // merges: cute (Y UW -> yu), beer (IH R -> ir), fire (rx), width (dz), bottle, water, sure
+    const std::vector<std::string> list = {"cute", "beer", "fire", "width", "bottle", "water",
+                                           "sure", "set", "white", "soon", "news", "poor"};
+    std::vector<TimedLabel> labels;
+    std::vector<TimedWord> words;
+    double t = 0.1;
+    for (const auto& w : list) {
+        labels.push_back({t, t + 0.37, w});
+        words.push_back({t, t + 0.37, w, 0});
+        t += 0.41;
+    }
+    const auto segments = expand_to_phones(labels, dict);
+    const auto tl = expand_words(words, dict, "words");
+    std::size_t merged = 0;
+    for (const auto& p : tl.phones) {
+        // the segments inside the phone tile it exactly
+        std::size_t first = segments.size(), last = 0;
+        for (std::size_t i = 0; i < segments.size(); ++i)
+            if (segments[i].start_s >= p.start_s && segments[i].end_s <= p.end_s) {
+                first = std::min(first, i);
+                last = i;
+            }
+        ASSERT_LT(first, segments.size()) << p.label;
+        EXPECT_EQ(segments[first].start_s, p.start_s) << p.label;
+        EXPECT_EQ(segments[last].end_s, p.end_s) << p.label;
+        merged += last > first;
+    }
+    EXPECT_GE(merged, 3u) << "the list has merging words";
+    // and every segment boundary inside a word is a phone boundary unless a merge hides it
+    std::size_t hidden = 0;
+    for (const auto& s : segments) {
+        const bool is_boundary = std::any_of(tl.phones.begin(), tl.phones.end(), [&](const TimedPhone& p) {
+            return p.start_s == s.start_s;
+        });
+        hidden += !is_boundary;
+    }
+    EXPECT_EQ(hidden, merged);
 }
 
 }  // namespace

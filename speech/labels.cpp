@@ -3,19 +3,17 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
+#include "speech/phonemes.h"
+#include "speech/transcript.h"
 
 namespace oris::speech {
 
-bool is_silence(const std::string& label) {
-    const std::string l = to_lower_ascii(label);
-    return l == "sil" || l == "sp" || l == "pau" || l == "h#" || l == "#" || l == "<sil>";
-}
+bool is_silence(const std::string& label) { return is_pause_label(label); }
 
 std::string plain_phone(const std::string& phone) {
     std::string p = to_lower_ascii(phone);
@@ -28,34 +26,46 @@ bool is_arpabet(const std::string& label) {
     return std::find(kArpabetPhones.begin(), kArpabetPhones.end(), p) != kArpabetPhones.end();
 }
 
+namespace {
+
+std::vector<TimedLabel> lowered_labels(const std::filesystem::path& path, bool* words) {
+    auto t = read_transcript_labels(path);
+    if (t.labels.empty()) throw InvalidInput(path.string() + ": transcript has no labels");
+    for (auto& l : t.labels) l.label = to_lower_ascii(l.label);
+    if (words) *words = t.words;
+    return std::move(t.labels);
+}
+
+}  // namespace
+
 std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path.string() + ": cannot read transcript");
-    const bool align = path.extension() == ".align";
-    const double unit = align ? 1.0 / kAlignTicksPerSecond : 1.0;
-    std::vector<TimedLabel> out;
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-        ++number;
-        const auto first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#') continue;
-        std::istringstream s(line);
-        double a = 0, b = 0;
-        std::string label, extra;
-        const std::string where = path.string() + ":" + std::to_string(number) + ": ";
-        if (!(s >> a >> b >> label))
-            throw InvalidInput(where + "expected `start end label`" +
-                               (align ? " (times in 1/25000 s)" : " (times in seconds)") + ", got '" + line + "'");
-        if (s >> extra) throw InvalidInput(where + "expected `start end label`, got more fields: '" + line + "'");
-        if (!(b >= a)) throw InvalidInput(where + "end time before start time");
-        TimedLabel t{a * unit, b * unit, to_lower_ascii(label)};
-        if (!out.empty() && t.start_s + 1e-9 < out.back().start_s)
-            throw InvalidInput(where + "times go backwards (labels must be in time order)");
-        out.push_back(t);
+    return lowered_labels(path, nullptr);
+}
+
+std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
+                                            LabelKind kind,
+                                            const std::filesystem::path& dictionary) {
+    bool file_words = false;
+    const auto labels = lowered_labels(path, &file_words);
+    bool words = kind == LabelKind::Words;
+    if (kind == LabelKind::Auto)
+        words = file_words || !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
+                    return is_arpabet(l.label) || is_silence(l.label);
+                });
+    return words ? expand_to_phones(labels, PronouncingDictionary::read(dictionary))
+                 : phones_as_given(labels);
+}
+
+std::vector<double> phone_boundaries(double start_s, double end_s, const std::vector<std::string>& phones) {
+    auto weight = [](const std::string& p) { return is_arpabet_vowel(plain_phone(p)) ? kVowelShare : 1.0; };
+    double total = 0;
+    for (const auto& p : phones) total += weight(p);
+    std::vector<double> b{start_s};
+    for (std::size_t i = 0; i < phones.size(); ++i) {
+        const double share = weight(phones[i]) / total;
+        b.push_back(i + 1 == phones.size() ? end_s : b.back() + share * (end_s - start_s));
     }
-    if (out.empty()) throw InvalidInput(path.string() + ": transcript has no labels");
-    return out;
+    return b;
 }
 
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {
@@ -71,11 +81,8 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
             s << "transcript: word '" << w.label << "' at " << w.start_s << " s is not in the pronouncing dictionary";
             throw InvalidInput(s.str());
         }
-        const double step = (w.end_s - w.start_s) / static_cast<double>(phones->size());
-        for (std::size_t i = 0; i < phones->size(); ++i)
-            out.push_back({w.start_s + step * static_cast<double>(i),
-                           i + 1 == phones->size() ? w.end_s : w.start_s + step * static_cast<double>(i + 1),
-                           (*phones)[i]});
+        const auto b = phone_boundaries(w.start_s, w.end_s, *phones);
+        for (std::size_t i = 0; i < phones->size(); ++i) out.push_back({b[i], b[i + 1], (*phones)[i]});
     }
     return out;
 }

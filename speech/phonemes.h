@@ -1,7 +1,8 @@
 #pragma once
-//! \file Phoneme sets and their mappings (MODEL.md 8.1, 8.2, 9): ARPAbet/CMU, TIMIT and espeak-ng
-//! phoneme names to the 56 DECtalk codes of the viseme library, and DECtalk codes to the paper's
-//! eight Table 2 perceptual classes and to the 15 Meta/Oculus visemes.
+//! \file Phoneme sets and their mappings (docs/model.md 8.1, 8.2, 9): ARPAbet/CMU, TIMIT and
+//! espeak-ng phoneme names to the 56 DECtalk codes of the viseme library, and DECtalk codes to the
+//! paper's eight Table 2 perceptual classes and to the 15 Meta/Oculus visemes, all read from the
+//! one phone table (speech/phone_table.h).
 //!
 //! DECtalk codes are indices into kVisemeCodes (0 = "_", silence / pause).
 
@@ -12,19 +13,9 @@
 #include <string_view>
 #include <vector>
 
+#include "speech/phone_table.h"
+
 namespace oris::speech {
-
-inline constexpr int kVisemeCount = 56;
-
-//! DECtalk US-English phoneme codes 0..55 (MODEL.md 8.1); code 0 "_" is silence / pause.
-inline constexpr std::array<std::string_view, kVisemeCount> kVisemeCodes = {
-    "_",  "iy", "ih", "ey", "eh", "ae", "aa", "ay", "aw", "ah", "ao", "ow", "oy", "uh",
-    "uw", "rr", "yu", "ax", "ix", "ir", "er", "ar", "or", "ur", "w",  "y",  "r",  "ll",
-    "hx", "rx", "lx", "m",  "n",  "nx", "el", "dz", "en", "f",  "v",  "th", "dh", "s",
-    "z",  "sh", "zh", "p",  "b",  "t",  "d",  "k",  "g",  "dx", "tx", "q",  "ch", "jh"};
-
-//! Index of a DECtalk code ("aa") or -1.
-int viseme_index(std::string_view code);
 
 enum class PhoneSet {
     Arpabet,  //!< CMU dictionary / ARPAbet ("AA1", "HH"); case-insensitive, stress digits ignored
@@ -33,6 +24,14 @@ enum class PhoneSet {
     Espeak,   //!< espeak-ng en-us phoneme mnemonics as printed by `espeak-ng -x` ("aI", "t#", "@L")
     Dectalk,  //!< DECtalk codes themselves ("aa", "_"); also accepts "sil"/"pau"/"sp"
 };
+
+//! The pause labels of every phone set and transcript tool, lower case: the one silence set
+//! (docs/model.md 8.2). "" and "_" (DECtalk), sil sp spn (CMU/Sphinx/MFA), pau h# (TIMIT), #,
+//! <sil> sil> <eps> <unk> (decoders' fillers).
+inline constexpr std::array<std::string_view, 12> kPauseLabels = {
+    "", "_", "sil", "sp", "spn", "pau", "h#", "#", "<sil>", "sil>", "<eps>", "<unk>"};
+//! True for a pause label (case-insensitive): it maps to code 0.
+bool is_pause_label(std::string_view label);
 
 //! Parses "arpabet" / "cmu", "timit", "espeak", "dectalk". \throw oris::InvalidInput otherwise.
 PhoneSet parse_phone_set(std::string_view name);

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "speech/labels.h"
 #include "speech/phonemes.h"
 #include "speech/pronouncing_dictionary.h"
 
@@ -66,6 +67,18 @@ struct TranscriptOptions {
 PhonemeTimeline read_transcript(const std::filesystem::path& path,
                                 const TranscriptOptions& options = {});
 
+//! The labels of a transcript as written, before any phone mapping: the phones tier (or the only
+//! tier), or the words tier when there is no other; `words` says the file holds words (GRID
+//! .align, a TextGrid or MFA file with only a words tier). Read by the same format readers as
+//! read_transcript, with the same checks of the times. \throw as read_transcript; oris::InvalidInput
+//! for Rhubarb mouth shapes, which are not phones.
+struct TranscriptLabels {
+    std::vector<TimedLabel> labels;
+    bool words = false;
+};
+TranscriptLabels read_transcript_labels(const std::filesystem::path& path,
+                                        std::optional<TranscriptFormat> format = {});
+
 //! Parses transcript text; `name` prefixes error messages.
 PhonemeTimeline parse_transcript(const std::string& text,
                                  const std::string& name,
@@ -84,10 +97,11 @@ std::string format_transcript(const PhonemeTimeline& timeline, TranscriptFormat 
 char rhubarb_shape(int code);
 std::optional<int> rhubarb_shape_code(std::string_view shape);
 
-//! Builds a timeline from timed words: each word's phones share its interval, vowels taking
-//! kVowelShare times a consonant's share. Pause words (sil, sp, "", <sil>) give silence.
-//! \throw oris::InvalidInput naming the word for one the dictionary does not have.
-inline constexpr double kVowelShare = 1.5;
+//! Builds a timeline from timed words with the timing policy (phone_boundaries, speech/labels.h):
+//! the word's ARPAbet phones share its interval, vowels weighted kVowelShare; a DECtalk phone
+//! merged from several ARPAbet phones (IH R -> ir, Y UW -> yu) spans the union of theirs. Pause
+//! words give silence. \throw oris::InvalidInput naming the word for one the dictionary does not
+//! have.
 struct TimedWord {
     double start_s = 0, end_s = 0;
     std::string word;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -57,6 +58,24 @@ TEST(Transcript, BadLinesNameFileAndLine) {
     EXPECT_THROW(phones_as_given(read_timed_labels(write_temp("w.tsv", "0 1 hello\n"))), InvalidInput);
 }
 
+TEST(Transcript, ReadsEveryFormatAnimateReads) {
+    const auto speech = std::filesystem::path(ORIS_TEST_DATA_DIR) / "speech";
+    const auto lab = read_phone_segments(speech / "hello.lab", LabelKind::Auto, kDefaultDictionaryPath);
+    const auto grid = read_phone_segments(speech / "hello_long.TextGrid", LabelKind::Auto, kDefaultDictionaryPath);
+    ASSERT_FALSE(lab.empty());
+    ASSERT_EQ(grid.size(), lab.size());
+    for (std::size_t i = 0; i < lab.size(); ++i) {
+        EXPECT_EQ(grid[i].label, lab[i].label) << i;
+        EXPECT_NEAR(grid[i].start_s, lab[i].start_s, 1e-6) << i;
+    }
+    EXPECT_EQ(lab[1].label, "hh") << "ARPAbet phones without stress";
+    // a GRID .align is words, expanded with the dictionary
+    const auto words = read_phone_segments(kData / "swwp2s.align", LabelKind::Auto, kDefaultDictionaryPath);
+    EXPECT_EQ(words.size(), 18u);
+    EXPECT_THROW(read_phone_segments(speech / "hello_rhubarb.json", LabelKind::Auto, kDefaultDictionaryPath),
+                 InvalidInput);
+}
+
 TEST(Dictionary, ExpandsWordsWithSharedTimes) {
     const auto dict = PronouncingDictionary::read(kDefaultDictionaryPath);
     EXPECT_GT(dict.size(), 100000u);
@@ -68,7 +87,9 @@ TEST(Dictionary, ExpandsWordsWithSharedTimes) {
     ASSERT_EQ(phones.size(), 18u);
     EXPECT_EQ(phones[7].label, "w");
     EXPECT_NEAR(phones[7].start_s, 1.09, kTimeTol);
-    EXPECT_NEAR(phones[7].end_s, 1.09 + 0.13 / 3, kTimeTol);
+    // w ih dh: the vowel takes kVowelShare shares to each consonant's one (the timing policy)
+    EXPECT_NEAR(phones[7].end_s, 1.09 + 0.13 / (2 + kVowelShare), kTimeTol);
+    EXPECT_NEAR(phones[8].end_s, 1.09 + 0.13 * (1 + kVowelShare) / (2 + kVowelShare), kTimeTol);
     EXPECT_EQ(phones[10].label, "p");
     EXPECT_NEAR(phones[10].start_s, 1.22, kTimeTol);
     EXPECT_NEAR(phones[11].end_s, 1.44, kTimeTol);
@@ -140,6 +161,24 @@ TEST(KeyPostures, Rules) {
     EXPECT_EQ(key_rule("w"), KeyRule::MinWidth);
     EXPECT_EQ(key_rule("iy"), KeyRule::MaxWidth);
     EXPECT_EQ(key_rule("t"), KeyRule::Middle);
+}
+
+// The key rule before the phone table, as a reference: it is now the rule of the phone's lip class.
+KeyRule old_key_rule(const std::string& p) {
+    auto in = [&](std::initializer_list<const char*> set) {
+        return std::any_of(set.begin(), set.end(), [&](const char* s) { return p == s; });
+    };
+    if (in({"p", "b", "m", "f", "v"})) return KeyRule::MinOpenness;
+    if (in({"aa", "ae", "ah", "ao", "aw", "ay", "eh", "er"})) return KeyRule::MaxOpenness;
+    if (in({"w", "uw", "uh", "ow", "oy", "r", "sh", "zh", "ch", "jh"})) return KeyRule::MinWidth;
+    if (in({"iy", "ih", "ey", "y"})) return KeyRule::MaxWidth;
+    return KeyRule::Middle;
+}
+
+TEST(KeyPostures, RuleOfEveryArpabetPhoneIsItsLipClassRule) {
+    for (const auto p : kArpabetPhones) EXPECT_EQ(key_rule(std::string(p)), old_key_rule(std::string(p))) << p;
+    EXPECT_EQ(key_rule("sil"), KeyRule::Middle);
+    EXPECT_EQ(key_rule("xx"), KeyRule::Middle);
 }
 
 }  // namespace

@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "library/viseme_library.h"
+#include "rig/vocab/text.h"
+#include "speech/formats/formats.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::speech {
@@ -19,7 +22,7 @@ namespace fs = std::filesystem;
 constexpr double kTsvTimeTolS = 1e-6;
 constexpr double kGridTimeTolS = 0.5 / 25000.0 + 1e-9;
 
-fs::path data(const std::string& f) { return fs::path(ORIS_TEST_DATA_DIR) / "library" / f; }
+fs::path data(const std::string& f) { return fs::path(ORIS_TEST_DATA_DIR) / "speech" / f; }
 
 TranscriptOptions with_format(TranscriptFormat f) {
     TranscriptOptions o;
@@ -291,6 +294,112 @@ TEST(Transcript, SilenceOnly) {
     const auto t = read_transcript(data("silence.lab"));
     for (const auto& p : t.phones) EXPECT_EQ(p.code, 0);
     EXPECT_NEAR(t.end_s(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace oris::speech
+
+namespace oris::speech {
+namespace {
+
+// Every format of the registry: write a timeline, read it back, the same timeline (Rhubarb
+// formats: the same mouth shapes, a shape standing for its code).
+TEST(Transcript, EveryRegisteredFormatRoundTrips) {
+    const auto original = read_transcript(data("hello_long.TextGrid"));
+    for (const auto& c : formats::transcript_formats()) {
+        const bool shapes =
+            c.format == TranscriptFormat::RhubarbTsv || c.format == TranscriptFormat::RhubarbJson;
+        TranscriptOptions o;
+        o.level = TranscriptLevel::Phones;
+        if (!shapes) o.phone_set = PhoneSet::Dectalk;
+        EXPECT_EQ(parse_transcript_format(c.name), c.format) << c.name;
+        const auto back = parse_transcript(format_transcript(original, c.format), "w", c.format, o);
+        const double tol = c.format == TranscriptFormat::GridAlign ? kGridTimeTolS : kTsvTimeTolS;
+        ASSERT_GE(back.phones.size(), original.phones.size()) << c.name;
+        ASSERT_LE(back.phones.size(), original.phones.size() + (shapes ? 1 : 0)) << c.name;
+        for (std::size_t i = 0; i < original.phones.size(); ++i) {
+            const int expect =
+                shapes ? *rhubarb_shape_code(std::string(1, rhubarb_shape(original.phones[i].code)))
+                       : original.phones[i].code;
+            EXPECT_EQ(back.phones[i].code, expect) << c.name << " " << i;
+            EXPECT_NEAR(back.phones[i].start_s, original.phones[i].start_s, tol) << c.name;
+            EXPECT_NEAR(back.phones[i].end_s, original.phones[i].end_s, tol) << c.name;
+        }
+        for (const auto e : c.extensions) {
+            if (e.empty()) continue;
+            std::string file = "x";
+            file.append(e);
+            EXPECT_EQ(format_from_path(file), c.format) << e;
+        }
+    }
+}
+
+// The labels entry point reads every format as written (capture's reader).
+TEST(Transcript, LabelsOfEveryFormat) {
+    const auto lab = read_transcript_labels(data("hello.lab"));
+    EXPECT_FALSE(lab.words);
+    ASSERT_FALSE(lab.labels.empty());
+    const auto grid = read_transcript_labels(data("hello_long.TextGrid"));
+    EXPECT_FALSE(grid.words) << "the phones tier";
+    EXPECT_EQ(grid.labels.size(), lab.labels.size());
+    for (std::size_t i = 0; i < lab.labels.size(); ++i) {
+        EXPECT_NEAR(grid.labels[i].start_s, lab.labels[i].start_s, kTsvTimeTolS);
+        // TextGrid writes silence as an empty interval
+        const std::string g = grid.labels[i].label.empty() ? "sil" : to_lower_ascii(grid.labels[i].label);
+        EXPECT_EQ(g, to_lower_ascii(lab.labels[i].label)) << i;
+    }
+    EXPECT_TRUE(read_transcript_labels(data("bbaf2n.align")).words);
+    EXPECT_THROW(read_transcript_labels(data("hello_rhubarb.json")), InvalidInput);
+    EXPECT_THROW(read_transcript_labels(data("bad_overlap.lab")), InvalidInput);
+}
+
+}  // namespace
+}  // namespace oris::speech
+
+namespace oris::speech {
+namespace {
+
+// The one timing policy: capture's ARPAbet segments and animate's DECtalk phones of the same words
+// put every boundary at the same place; a merged DECtalk phone spans exactly its inputs' segments.
+TEST(Transcript, CaptureAndAnimateCutWordsAtTheSameBoundaries) {
+    const auto& dict = PronouncingDictionary::cmu();
+    // merges: cute (Y UW -> yu), beer (IH R -> ir), fire (rx), width (dz), bottle, water, sure
+    const std::vector<std::string> list = {"cute", "beer", "fire", "width", "bottle", "water",
+                                           "sure", "set", "white", "soon", "news", "poor"};
+    std::vector<TimedLabel> labels;
+    std::vector<TimedWord> words;
+    double t = 0.1;
+    for (const auto& w : list) {
+        labels.push_back({t, t + 0.37, w});
+        words.push_back({t, t + 0.37, w, 0});
+        t += 0.41;
+    }
+    const auto segments = expand_to_phones(labels, dict);
+    const auto tl = expand_words(words, dict, "words");
+    std::size_t merged = 0;
+    for (const auto& p : tl.phones) {
+        // the segments inside the phone tile it exactly
+        std::size_t first = segments.size(), last = 0;
+        for (std::size_t i = 0; i < segments.size(); ++i)
+            if (segments[i].start_s >= p.start_s && segments[i].end_s <= p.end_s) {
+                first = std::min(first, i);
+                last = i;
+            }
+        ASSERT_LT(first, segments.size()) << p.label;
+        EXPECT_EQ(segments[first].start_s, p.start_s) << p.label;
+        EXPECT_EQ(segments[last].end_s, p.end_s) << p.label;
+        merged += last > first;
+    }
+    EXPECT_GE(merged, 3u) << "the list has merging words";
+    // and every segment boundary inside a word is a phone boundary unless a merge hides it
+    std::size_t hidden = 0;
+    for (const auto& s : segments) {
+        const bool is_boundary = std::any_of(tl.phones.begin(), tl.phones.end(), [&](const TimedPhone& p) {
+            return p.start_s == s.start_s;
+        });
+        hidden += !is_boundary;
+    }
+    EXPECT_EQ(hidden, merged);
 }
 
 }  // namespace

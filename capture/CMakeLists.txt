@@ -24,7 +24,7 @@ target_include_directories(oris_capture SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # dlib's headers are third-party too (its exported include dirs would otherwise be non-SYSTEM).
 get_target_property(_dlib_inc dlib::dlib INTERFACE_INCLUDE_DIRECTORIES)
 set_target_properties(dlib::dlib PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_dlib_inc}")
-# dlib at -O0 is ~300x slower (STYLE.md 6): the files that call it, and the shape predictor's
+# dlib at -O0 is ~300x slower (its templates rely on inlining): the files that call it, and the shape predictor's
 # cascade, are optimised in every build (Release keeps its -O3: the leaf sums vectorise).
 # The cascade must round as dlib's does: no fused multiply-adds (-ffp-contract=off).
 set_source_files_properties(detail/face_tracker.cpp detail/landmark_predictor.cpp detail/face_detector.cpp PROPERTIES

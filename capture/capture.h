@@ -1,5 +1,5 @@
 #pragma once
-//! \file Reference video in, per-frame lip measurements out (MODEL.md 0.3): `capture_video`.
+//! \file Reference video in, per-frame lip measurements out (docs/model.md 0.3): `capture_video`.
 //!
 //! Pipeline: decode (OpenCV's FFmpeg backend) -> find the face (dlib HOG detector) and its 68
 //! iBUG landmarks (dlib shape predictor), then follow it from frame to frame: the shape predictor

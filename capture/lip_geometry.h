@@ -1,5 +1,5 @@
 #pragma once
-//! \file Lip dimensions (MODEL.md 0.3) from 68 image landmarks, in a head-fixed frame.
+//! \file Lip dimensions (docs/model.md 0.3) from 68 image landmarks, in a head-fixed frame.
 //!
 //! The head frame of a video frame is built from points that do not move in speech: origin at
 //! the mean of the eye corners 36, 39, 42, 45, x along the outer eye line (36 -> 45, i.e. toward

@@ -58,7 +58,7 @@ void add_library_command(CLI::App& app, Report& report) {
     lib_cmd->require_subcommand(1);
 
     auto* starter = lib_cmd->add_subcommand(
-        "starter", "write the hand-authored starter library of a rig (MODEL.md 7.3, 8.3 recipes)");
+        "starter", "write the hand-authored starter library of a rig (docs/model.md 7.3, 8.3 recipes)");
     struct StarterOpts {
         std::string rig, out;
     };

@@ -1,9 +1,9 @@
 #pragma once
-//! \file Fitting the twelve speech functions (ids 0-11, MODEL.md 6.2) to target lip dimensions.
+//! \file Fitting the twelve speech functions (ids 0-11, docs/model.md 6.2) to target lip dimensions.
 //!
 //! A bounded nonlinear least-squares problem (Ceres, Levenberg-Marquardt) on the 20 mouth
 //! landmarks of a LipModel, with automatic derivatives through the rig's linear bases and the
-//! jaw rotation (MODEL.md 4, 5). Terms, each weighted by FitOptions:
+//! jaw rotation (docs/model.md 4, 5). Terms, each weighted by FitOptions:
 //!   - dimensions: achieved - target, mm, for every OBSERVED dimension (empty ones are left out);
 //!   - contour (optional): the centred change of shape of the 20 mouth points in the face plane;
 //!   - interpenetration: openness below 0 (the lips passing through each other) is penalised;
@@ -32,7 +32,7 @@ struct FitTarget {
     std::optional<std::array<glm::dvec2, kMouthPointCount>> contour_mm;
 };
 
-//! Normalised dimensions (X - X0) / s to millimetres on this rig: X = X0 + s * d (MODEL.md 0.3).
+//! Normalised dimensions (X - X0) / s to millimetres on this rig: X = X0 + s * d (docs/model.md 0.3).
 LipDimensions denormalise(const LipDimensions& normalised, const LipModel& model);
 //! Millimetres on this rig to normalised dimensions.
 LipDimensions normalise(const LipDimensions& mm, const LipModel& model);
@@ -87,7 +87,7 @@ FitReport fit_pose(const LipModel& model,
                    const FitOptions& options,
                    Activations& a);
 
-//! Transfers a pose onto this rig (refit, MODEL.md 0.3): fits its normalised target dimensions
+//! Transfers a pose onto this rig (refit, docs/model.md 0.3): fits its normalised target dimensions
 //! here, X = X0 + s * d. `a` is the warm start and receives the speech contractions.
 //! \throw as fit_pose.
 FitReport transfer_pose(const LipModel& model,

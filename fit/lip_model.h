@@ -1,9 +1,9 @@
 #pragma once
 //! \file The rig restricted to its 20 mouth landmarks (iBUG 48-67), for fitting.
 //!
-//! The rig is linear in every actuator but the jaw (MODEL.md 5): a landmark on vertex v moves to
+//! The rig is linear in every actuator but the jaw (docs/model.md 5): a landmark on vertex v moves to
 //! p0 + sum_i c_i B_i[v] + jaw(p0; c_jaw). LipModel keeps just B_i[v] for the twelve speech
-//! functions (ids 0-11, MODEL.md 6.2) at the mouth landmarks, so evaluating the lip dimensions of
+//! functions (ids 0-11, docs/model.md 6.2) at the mouth landmarks, so evaluating the lip dimensions of
 //! a pose touches 20 points, not the mesh. All lengths are millimetres in the rig frame.
 
 #include <array>
@@ -56,7 +56,7 @@ LipModel with_fixed_actuators(const LipModel& model,
 std::array<glm::dvec3, kMouthPointCount> mouth_points(const LipModel& model,
                                                       const std::array<double, kParamCount>& c);
 
-//! All ten lip dimensions (MODEL.md 0.3) for speech contractions `c`, mm; equal to
+//! All ten lip dimensions (docs/model.md 0.3) for speech contractions `c`, mm; equal to
 //! rig::measure_lips on the posed mesh.
 LipDimensions lip_dimensions(const LipModel& model, const std::array<double, kParamCount>& c);
 

@@ -1,12 +1,12 @@
 #pragma once
-//! \file The expressive speech animator (MODEL.md 10, 11) as a chain of pure passes:
+//! \file The expressive speech animator (docs/model.md 10, 11) as a chain of pure passes:
 //!
 //!   keys   = key_visemes(timeline, lib)            one key per timed phoneme, at its middle
 //!   speech = speech_trajectory(keys, times, opt)   interpolation | coarticulation | dynamics
 //!   speech = enforce_closures(speech, keys, ...)   /p b m/ and /f v/ reach their targets
 //!   frames = blend_emotion(speech, mood, ...)      w_V*m_V + w_E*(1 - kappa)*m_E, then clamped
 //!
-//! Contractions are in the actuators' own units (clamp ranges of the rig, MODEL.md 5).
+//! Contractions are in the actuators' own units (clamp ranges of the rig, docs/model.md 5).
 
 #include <array>
 #include <filesystem>
@@ -46,9 +46,9 @@ EmotionTrack parse_emotion(std::string_view spec);
 EmotionTrack read_emotion_track(const std::filesystem::path& path);
 
 enum class TransitionMode {
-    Interpolate,   //!< the paper: interpolation between key targets (MODEL.md 11.1)
-    Coarticulate,  //!< Cohen-Massaro dominance functions (MODEL.md 11.2)
-    Dynamics,      //!< critically damped second-order muscle dynamics (MODEL.md 11.1)
+    Interpolate,   //!< the paper: interpolation between key targets (docs/model.md 11.1)
+    Coarticulate,  //!< Cohen-Massaro dominance functions (docs/model.md 11.2)
+    Dynamics,      //!< critically damped second-order muscle dynamics (docs/model.md 11.1)
 };
 enum class Interpolation { Linear, MonotoneCubic };
 
@@ -62,7 +62,7 @@ struct DominanceTable {
     std::array<double, kVisemeCount> theta_anticipation_per_s;  //!< tau >= 0 (before the centre)
     std::array<double, kVisemeCount> theta_carryover_per_s;     //!< tau < 0 (after it)
 };
-//! MODEL.md 11.2 project start: theta 35 /s (0.035 /ms: D falls to 5% at ~86 ms); alpha 1 for
+//! docs/model.md 11.2 project start: theta 35 /s (0.035 /ms: D falls to 5% at ~86 ms); alpha 1 for
 //! PP, FF and rounded codes on ids 1-11, 0.2 for hx, ax and tongue consonants, 0.6 for other
 //! vowels and consonants, 0.5 for silence.
 DominanceTable default_dominance();
@@ -100,7 +100,7 @@ std::vector<Activations> speech_trajectory(const std::vector<Key>& keys,
                                            const std::vector<double>& times,
                                            const AnimateOptions& options);
 
-//! The actuators a closure needs exactly: /f v/ jaw and depressor labii (MODEL.md 10 names the
+//! The actuators a closure needs exactly: /f v/ jaw and depressor labii (docs/model.md 10 names the
 //! jaw; the depressor labii also drops the lower lip off the teeth); /p b m/ also the upper-lip
 //! raisers (levator labii superioris, LLSAN), since anger's upper lip otherwise parts the lips.
 //! And the window weight of a /p b m f v/ key at time t: 1 at the key, 0 outside its window.
@@ -118,7 +118,7 @@ void enforce_closures(std::vector<Activations>& speech,
                       double fraction,
                       double plateau_s);
 
-//! m = clamp(w_V * m_V + sum_e w_E,e * (1 - w_V * kappa) * m_E,e) per actuator (MODEL.md 10),
+//! m = clamp(w_V * m_V + sum_e w_E,e * (1 - w_V * kappa) * m_E,e) per actuator (docs/model.md 10),
 //! kappa = the closure window on the closure's critical actuators, so an emotion cannot open a
 //! required closure.
 std::vector<Activations> blend_emotion(const std::vector<Activations>& speech,

@@ -1,5 +1,5 @@
 #pragma once
-//! \file Checks that a viseme's lip dimensions move the way its phoneme needs (MODEL.md 8.3):
+//! \file Checks that a viseme's lip dimensions move the way its phoneme needs (docs/model.md 8.3):
 //! bilabials closed, /f v/ lower lip at the upper teeth line, rounded vowels narrow and
 //! protruded, open vowels open. Pure functions on lip dimensions (mm), so they apply equally to
 //! the starter library, a fitted library, and animated frames.

@@ -10,17 +10,17 @@
 namespace oris::library {
 namespace {
 
-// Speech recipe, fractions of hi, both sides equal (MODEL.md 8.3 columns).
+// Speech recipe, fractions of hi, both sides equal (docs/model.md 8.3 columns).
 struct SpeechRow {
     double jaw, oo, risorius, zygomatic, levator, depressor, triangularis;
 };
 
 constexpr SpeechRow kSil{0, 0, 0, 0, 0, 0, 0};
 constexpr SpeechRow kBilabial{0, 0.2, 0, 0, 0, 0, 0};
-// f v: MODEL.md's 0.1 jaw drops the lower lip ~3 mm below the teeth line on the MakeHuman head;
+// f v: docs/model.md's 0.1 jaw drops the lower lip ~3 mm below the teeth line on the MakeHuman head;
 // no jaw, levator 0.3 (upper lip up to bare the teeth), a little risorius.
 constexpr SpeechRow kLabiodental{0, 0, 0.1, 0, 0.3, 0, 0};
-// w uw uh: MODEL.md's 0.1-0.2 jaw takes the lower lip back more than the OO pushes it forward
+// w uw uh: docs/model.md's 0.1-0.2 jaw takes the lower lip back more than the OO pushes it forward
 // (jaw 0.15 = -1.3 mm protrusion on both faces); 0.05 keeps the net protrusion positive.
 constexpr SpeechRow kW{0.05, 1.0, 0, 0, 0, 0, 0};
 constexpr SpeechRow kUw{0.05, 0.9, 0, 0, 0, 0, 0};
@@ -34,7 +34,7 @@ constexpr SpeechRow kAe{0.5, 0, 0.4, 0.1, 0.2, 0.2, 0};
 constexpr SpeechRow kEh{0.45, 0, 0.4, 0.1, 0.2, 0.2, 0};
 constexpr SpeechRow kIh{0.4, 0, 0.4, 0.1, 0.2, 0.2, 0};
 constexpr SpeechRow kIy{0.15, 0, 0.7, 0.2, 0.1, 0.1, 0};
-// schwa (not in the MODEL.md table): a relaxed, half-open ah.
+// schwa (not in the docs/model.md table): a relaxed, half-open ah.
 constexpr SpeechRow kAx{0.3, 0, 0.1, 0, 0.1, 0.1, 0};
 constexpr SpeechRow kR{0.2, 0.5, 0, 0, 0.1, 0, 0};
 constexpr SpeechRow kPostalveolar{0.15, 0.5, 0, 0, 0.2, 0.2, 0};
@@ -59,7 +59,7 @@ SpeechRow speech_row(std::string_view c) {
     if (c == "f" || c == "v") return kLabiodental;
     if (c == "w") return kW;
     if (c == "uw") return kUw;
-    if (c == "uh" || c == "ur") return kUh;  // ur: onset posture (MODEL.md 8.1 note)
+    if (c == "uh" || c == "ur") return kUh;  // ur: onset posture (docs/model.md 8.1 note)
     if (c == "ow" || c == "or") return kOw;
     if (c == "oy" || c == "ao") return kAo;  // oy: onset ao
     if (c == "aa" || c == "ar") return kAa;

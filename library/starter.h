@@ -1,5 +1,5 @@
 #pragma once
-//! \file The hand-authored starter library (MODEL.md 7.3 emotion recipes, 8.3 viseme recipes):
+//! \file The hand-authored starter library (docs/model.md 7.3 emotion recipes, 8.3 viseme recipes):
 //! contractions given as fractions of each muscle's clamp maximum, equal on both sides unless a
 //! recipe says otherwise, with the lip dimensions each entry produces on the rig stored as its
 //! targets (provenance method "recipe").
@@ -16,10 +16,10 @@ namespace oris::library {
 //! A recipe: fraction of hi per actuator (all 26; pairs already expanded to both sides).
 using Recipe = std::array<double, kActuatorCount>;
 
-//! The viseme recipe of a DECtalk code (0..55), MODEL.md 8.3 as tuned for the bundled rigs
+//! The viseme recipe of a DECtalk code (0..55), docs/model.md 8.3 as tuned for the bundled rigs
 //! (the tuning is listed in library/README.md). \pre 0 <= code < kVisemeCount
 Recipe viseme_recipe(int code);
-//! The emotion recipe of an emotion index (kEmotionNames order), MODEL.md 7.3. Contempt is
+//! The emotion recipe of an emotion index (kEmotionNames order), docs/model.md 7.3. Contempt is
 //! one-sided, on the subject's left. \pre 0 <= index < kEmotionCount
 Recipe emotion_recipe(int index);
 

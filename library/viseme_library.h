@@ -1,5 +1,5 @@
 #pragma once
-//! \file The viseme library: 56 visemes (DECtalk phoneme codes 0-55, MODEL.md 8.1, silence
+//! \file The viseme library: 56 visemes (DECtalk phoneme codes 0-55, docs/model.md 8.1, silence
 //! included) and six emotions, each an entry of named muscle contractions for one rig, optionally
 //! with its target lip dimensions and where it came from.
 //!
@@ -42,7 +42,7 @@ struct Provenance {
     int samples = 0;                   //!< how many segments were pooled
     LipDimensions spread_mm;           //!< standard deviation per dimension over the samples
     std::optional<double> fit_residual_mm;
-    std::string method;                //!< e.g. "fit", "refit", "recipe MODEL.md 8.3"
+    std::string method;                //!< e.g. "fit", "refit", "recipe docs/model.md 8.3"
 };
 
 struct LibraryEntry {

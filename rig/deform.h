@@ -1,5 +1,5 @@
 #pragma once
-//! \file Posing: displacements summed from the rest mesh, contractions clamped (MODEL.md 2-5).
+//! \file Posing: displacements summed from the rest mesh, contractions clamped (docs/model.md 2-5).
 //!
 //! Every linear muscle and the orbicularis oris is linear in its contraction, so each is stored
 //! as a sparse basis B_i (vertex, displacement at c = 1) computed once on the rest mesh:
@@ -21,12 +21,12 @@ struct SparseBasis {
     std::vector<glm::dvec3> displacement;  //!< mm at c = 1
 };
 
-//! Displacement of one linear muscle at unit contraction (the project form of MODEL.md 2.3),
+//! Displacement of one linear muscle at unit contraction (the project form of docs/model.md 2.3),
 //! for a rest vertex p0 with lower-lip weight `lower` (G) and skin mask `skin` (M).
 glm::dvec3 linear_muscle_displacement(const LinearMuscle& m, const glm::dvec3& p0, double lower, bool skin,
                                       const Frame& frame);
 
-//! Displacement of the orbicularis oris at unit contraction (MODEL.md 3).
+//! Displacement of the orbicularis oris at unit contraction (docs/model.md 3).
 glm::dvec3 sphincter_displacement(const Sphincter& oo, const Frame& frame, const glm::dvec3& p0);
 
 class Deformer {

@@ -1,5 +1,5 @@
 #pragma once
-//! \file The lip line and the lip regions of a mesh (MODEL.md section 2.4): where the lips part,
+//! \file The lip line and the lip regions of a mesh (docs/model.md section 2.4): where the lips part,
 //! the cut along a fused contact line, and the per-vertex side labels used for trimming.
 
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-//! \file Lip dimensions of a posed mesh (MODEL.md 0.3), in millimetres and normalised.
+//! \file Lip dimensions of a posed mesh (docs/model.md 0.3), in millimetres and normalised.
 
 #include <vector>
 

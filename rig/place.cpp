@@ -17,7 +17,7 @@ namespace {
 
 using glm::dvec3;
 
-// ---- the canonical template, in Waters face units (MODEL.md 6.3 / 6.4) --------------------
+// ---- the canonical template, in Waters face units (docs/model.md 6.3 / 6.4) --------------------
 // Landmarks of Waters' mesh used to map the template onto a face.
 struct TemplateLandmark {
     int point;
@@ -44,11 +44,11 @@ struct TemplateMuscle {
 
 // Table order follows actuator ids 2..25 in pairs (l, r). Two entries differ from the sources, so
 // that each speech function moves its own lip dimension by itself (Table 1): the depressor labii
-// inserts nearer the lower-lip midline than MODEL.md 6.4 suggests, and the levator labii
+// inserts nearer the lower-lip midline than docs/model.md 6.4 suggests, and the levator labii
 // superioris inserts on the upper lip between philtrum and corner instead of at Waters'
 // nasolabial point (Labi_Nasi), keeping Waters' attachment below the eye.
 const TemplateMuscle kTemplate[] = {
-    // added by the project (MODEL.md 6.4); gains are design values, see README
+    // added by the project (docs/model.md 6.4); gains are design values, see README
     {"risorius", {-1.75, -2.35, 7.95}, {-3.60, -2.60, 5.60}, -1, 0, 30, 0, 3.9, 0.06, LipSide::Both},
     {"depressor_labii", {-0.40, -2.95, 8.85}, {-1.20, -5.00, 8.10}, -1, 0, 35, 0, 3.6, 0.06, LipSide::Lower},
     {"levator_labii_superioris", {-0.90, -1.45, 8.90}, {-1.560, 1.887, 7.332}, 0.1, 5.2, 35, 3.0, 0, 0, LipSide::Upper},
@@ -65,7 +65,7 @@ const TemplateMuscle kTemplate[] = {
 // Waters' gains at c = clampv are large for some muscles (up to 0.28 s for the angular
 // depressor, a corner drop of a quarter of the eye distance); cap them to keep poses plausible.
 constexpr double kMaxGainFaceScale = 0.10;
-constexpr double kOvershootMargin = 0.60;  // gain < 0.60 Rs < 0.64 Rs (MODEL.md 2.3)
+constexpr double kOvershootMargin = 0.60;  // gain < 0.60 Rs < 0.64 Rs (docs/model.md 2.3)
 constexpr double kCornerRadiusFaceScale = 0.05;  // G ramps within 0.05 s of the corners
 constexpr dvec3 kWatersJawPivot{0.0, -1.0, 2.0};
 
@@ -276,7 +276,7 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     auto P = [&](int point) { return mesh.positions[static_cast<std::size_t>(lm[point])]; };
 
     // 1. Head frame: x along the eye corners (toward the subject's left), y the mesh's up made
-    //    orthogonal to x, z = x cross y out of the face (MODEL.md 0.1: meshes are +y up, +z
+    //    orthogonal to x, z = x cross y out of the face (docs/model.md 0.1: meshes are +y up, +z
     //    forward; the eye line only takes out roll and yaw).
     Frame fr;
     const dvec3 eyes = 0.5 * (P(36) + P(45));
@@ -365,7 +365,7 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
             const double fe = (tm.fs >= 0 ? tm.fe : tm.rf) * mm_per_unit;
             m.falloff_finish_mm = fe > rs ? fe : 1.5 * rs;
             double gain;
-            if (tm.fs >= 0) {  // Waters' code value at the insertion with c = clampv (MODEL.md 2.3)
+            if (tm.fs >= 0) {  // Waters' code value at the insertion with c = clampv (docs/model.md 2.3)
                 const double rs_w = glm::length(tm.insertion - tm.attachment);
                 const double rho = rs_w < tm.fs ? 1.0
                                                 : std::cos(std::numbers::pi / 2 * (rs_w - tm.fs) / (tm.fe - tm.fs));

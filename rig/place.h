@@ -1,8 +1,8 @@
 #pragma once
-//! \file Placing a complete rig on any face mesh from its 68 landmarks (MODEL.md 6.4).
+//! \file Placing a complete rig on any face mesh from its 68 landmarks (docs/model.md 6.4).
 //!
 //! The muscles come from a canonical template in Waters' face units (Waters' released muscle
-//! data, MODEL.md 6.3, plus the project's risorius, depressor labii and mentalis, 6.4). The template
+//! data, docs/model.md 6.3, plus the project's risorius, depressor labii and mentalis, 6.4). The template
 //! is mapped onto the face by a similarity transform fitted to eight landmarks, corrected by an
 //! inverse-distance (Shepard) warp so it is exact at those landmarks; insertions are snapped onto
 //! the skin and attachments kept below it; lengths and gains scale with the face.

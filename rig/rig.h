@@ -1,5 +1,5 @@
 #pragma once
-//! \file The muscle rig of one face mesh (MODEL.md sections 2-6): 24 linear muscles, the
+//! \file The muscle rig of one face mesh (docs/model.md sections 2-6): 24 linear muscles, the
 //! orbicularis oris sphincter and the jaw, with the per-vertex lip labels the trimming needs.
 //!
 //! Everything is in millimetres in the mesh's own axes, which must be the rig frame's: +y up,
@@ -23,7 +23,7 @@ inline constexpr int kRigFormatVersion = 1;
 enum class LipSide { Upper, Lower, Both };
 enum class Side { Left, Right, Centre };
 
-//! A Waters linear muscle, project form (MODEL.md 2.3):
+//! A Waters linear muscle, project form (docs/model.md 2.3):
 //! delta(p) = c * gain * A(alpha) * R(D) * G(p) * M(p) * (attachment - p) / |attachment - p|.
 struct LinearMuscle {
     std::string name;
@@ -39,7 +39,7 @@ struct LinearMuscle {
 };
 
 //! The orbicularis oris: a 3-D ellipsoid drawstring with a shielded centre and forward
-//! protrusion (MODEL.md section 3). Axes are the rig frame's.
+//! protrusion (docs/model.md section 3). Axes are the rig frame's.
 struct Sphincter {
     glm::dvec3 centre{0.0};
     glm::dvec3 semi_axes{0.0};  //!< a (x), b (y), e (z), mm
@@ -49,7 +49,7 @@ struct Sphincter {
     std::array<double, 2> clamp{0.0, 1.0};
 };
 
-//! Jaw rotation about `axis` through `pivot` by c * max_angle_deg * w(p) (MODEL.md section 4).
+//! Jaw rotation about `axis` through `pivot` by c * max_angle_deg * w(p) (docs/model.md section 4).
 struct Jaw {
     glm::dvec3 pivot{0.0};
     glm::dvec3 axis{1.0, 0.0, 0.0};  //!< positive rotation opens the mouth

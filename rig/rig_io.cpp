@@ -189,7 +189,7 @@ void validate_rig(const Rig& rig, const std::string& where) {
             throw InvalidInput(f + ".falloff_finish_mm: expected more than falloff_start_mm (" +
                                std::to_string(m.falloff_start_mm) + ")");
         if (!(m.gain_mm >= 0)) throw InvalidInput(f + ".gain_mm: expected >= 0");
-        // MODEL.md 2.3: R <= pi D / (2 Rs), so no vertex passes the attachment while
+        // docs/model.md 2.3: R <= pi D / (2 Rs), so no vertex passes the attachment while
         // k * hi < 0.64 * Rs.
         if (m.gain_mm * m.clamp[1] >= 0.64 * m.falloff_start_mm)
             throw InvalidInput(f + ".gain_mm: gain * clamp max = " +

@@ -19,7 +19,7 @@ namespace oris::speech {
 
 enum class PhoneSet {
     Arpabet,  //!< CMU dictionary / ARPAbet ("AA1", "HH"); case-insensitive, stress digits ignored
-              //!< except AH0 -> ax (MODEL.md 8.2)
+              //!< except AH0 -> ax (docs/model.md 8.2)
     Timit,    //!< TIMIT labels ("h#", "bcl", "ax-h", "dx")
     Espeak,   //!< espeak-ng en-us phoneme mnemonics as printed by `espeak-ng -x` ("aI", "t#", "@L")
     Dectalk,  //!< DECtalk codes themselves ("aa", "_"); also accepts "sil"/"pau"/"sp"
@@ -52,7 +52,7 @@ struct MappedPhone {
 };
 
 //! Maps the phones of one word (or one utterance for TIMIT) with the context rules of
-//! MODEL.md 8.2: AH0 -> ax, IH0 -> ix, ER -> rr, Y UW -> yu, vowel + R with no vowel after ->
+//! docs/model.md 8.2: AH0 -> ax, IH0 -> ix, ER -> rr, Y UW -> yu, vowel + R with no vowel after ->
 //! ir/er/ar/or/ur, other post-vocalic R -> rx, post-vocalic L -> lx, word-final AH0 L / AH0 N ->
 //! el/en, D before TH/DH -> dz; TIMIT closures merge into the following stop, epi is dropped.
 //! Context rules apply to Arpabet and Timit; Espeak and Dectalk map label by label.
@@ -83,7 +83,7 @@ inline constexpr int kMetaVisemeCount = 15;
 inline constexpr std::array<std::string_view, kMetaVisemeCount> kMetaVisemeNames = {
     "sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "ih", "oh", "ou"};
 
-//! Meta viseme of a DECtalk code (MODEL.md 8.1 Meta column). hx ("next vowel") and q ("hold the
+//! Meta viseme of a DECtalk code (docs/model.md 8.1 Meta column). hx ("next vowel") and q ("hold the
 //! previous posture") depend on context: nullopt here, resolved by meta_visemes().
 std::optional<int> meta_viseme(int code);
 //! Meta visemes of a code sequence: hx copies the next vowel's viseme (or sil if none follows),

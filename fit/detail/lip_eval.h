@@ -43,7 +43,7 @@ V3<T> point(const LipModel& m, int k, const T* c) {
         p.z += c[i] * d.z;
     }
     if (b.jaw_weight != 0) {
-        // Rodrigues rotation of r = p0 - pivot about the unit axis k by phi (MODEL.md 4).
+        // Rodrigues rotation of r = p0 - pivot about the unit axis k by phi (docs/model.md 4).
         const T phi = c[0] * (m.jaw_max_rad * b.jaw_weight);
         const T s = sin(phi), co = cos(phi);
         const glm::dvec3 r = b.rest - m.jaw_pivot;

@@ -1,5 +1,5 @@
 #pragma once
-//! \file Lip dimensions (MODEL.md section 0.3), measured in a head-fixed frame: y up, z forward.
+//! \file Lip dimensions (docs/model.md section 0.3), measured in a head-fixed frame: y up, z forward.
 
 #include <array>
 #include <optional>

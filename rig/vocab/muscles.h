@@ -1,5 +1,5 @@
 #pragma once
-//! \file The 26 actuators of the oris face (MODEL.md section 6.1): jaw, orbicularis oris and
+//! \file The 26 actuators of the oris face (docs/model.md section 6.1): jaw, orbicularis oris and
 //! twelve left/right pairs of linear muscles. Ids are stable; names are the rig file's names.
 
 #include <array>

@@ -19,7 +19,7 @@ target_include_directories(capture_test SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_include_directories(capture_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(capture_test PRIVATE ${ORIS_TEST_DEFS} ORIS_BINARY="$<TARGET_FILE:oris>")
 target_compile_options(capture_test PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers
-# predictor_test runs dlib::shape_predictor itself (~300x slower at -O0, STYLE.md 6), as the
+# predictor_test runs dlib::shape_predictor itself (~300x slower at -O0), as the
 # reference: as written, without fused multiply-adds even where the target has them.
 set_source_files_properties(predictor_test.cpp PROPERTIES
                             COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>;-ffp-contract=off")

@@ -60,7 +60,7 @@ TEST_P(Starter, EntriesCarryTheirMeasuredTargetsAndProvenance) {
                 EXPECT_NEAR(*e.target_mm->mm[d], *m.mm.mm[d], kExactTolMm);
                 EXPECT_NEAR(*e.target_normalised->mm[d], *m.normalised.mm[d], kExactTolMm);
             }
-            // visemes use the speech functions only (MODEL.md 6.2)
+            // visemes use the speech functions only (docs/model.md 6.2)
             for (int i = kSpeechActuatorCount; i < kActuatorCount; ++i)
                 EXPECT_EQ(e.contractions[i], 0.0);
         }

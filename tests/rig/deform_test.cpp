@@ -1,4 +1,4 @@
-// Properties of the deformation on both bundled faces (MODEL.md 2-5).
+// Properties of the deformation on both bundled faces (docs/model.md 2-5).
 
 #include <gtest/gtest.h>
 
@@ -253,7 +253,7 @@ TEST_P(DeformTest, MirroredContractionsGiveAMirroredMouth) {
     EXPECT_NEAR(*da[LipDim::Width], *dm[LipDim::Width], kMirrorTolMm);
 }
 
-// Table 1 (MODEL.md 6.2): each speech function moves its dimension in the stated direction, by a
+// Table 1 (docs/model.md 6.2): each speech function moves its dimension in the stated direction, by a
 // visible amount at full contraction, and its Jacobian at c = 0.5 has that sign.
 struct Table1Row {
     int id;
@@ -285,7 +285,7 @@ TEST_P(DeformTest, EveryTable1FunctionMovesItsDimensionVisiblyInTheStatedDirecti
 }
 
 TEST_P(DeformTest, JawFollowsItsClosedFormJacobian) {
-    // MODEL.md 4: dp/dc = theta_max * w * (axis x (R(theta w)(p0 - o))).
+    // docs/model.md 4: dp/dc = theta_max * w * (axis x (R(theta w)(p0 - o))).
     const auto& jaw = f().rig().jaw;
     const double theta = jaw.max_angle_deg * std::numbers::pi / 180;
     const glm::dvec3 k = glm::normalize(jaw.axis);

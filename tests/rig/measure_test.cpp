@@ -1,4 +1,4 @@
-// Lip dimensions on the bundled faces (MODEL.md 0.3).
+// Lip dimensions on the bundled faces (docs/model.md 0.3).
 
 #include <gtest/gtest.h>
 

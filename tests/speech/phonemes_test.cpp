@@ -157,7 +157,7 @@ TEST(Phonemes, DectalkSetAcceptsEveryCode) {
 }
 
 TEST(Phonemes, PerceptualClassesOfTable2) {
-    // MODEL.md 12: replication codes 45 24 38 5 11 26 10 42 are classes a..h
+    // docs/model.md 12: replication codes 45 24 38 5 11 26 10 42 are classes a..h
     const int codes[8] = {45, 24, 38, 5, 11, 26, 10, 42};
     for (int k = 0; k < 8; ++k) EXPECT_EQ(perceptual_class(codes[k]), static_cast<char>('a' + k));
     EXPECT_EQ(perceptual_class(code("m")), 'a');

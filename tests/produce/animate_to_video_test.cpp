@@ -31,7 +31,7 @@ constexpr int kWidth = 96, kHeight = 72;
 constexpr double kFps = 25;
 
 speech::PhonemeTimeline hello() {
-    return speech::read_transcript(fs::path(ORIS_TEST_DATA_DIR) / "library" / "hello.lab", {});
+    return speech::read_transcript(fs::path(ORIS_TEST_DATA_DIR) / "speech" / "hello.lab", {});
 }
 
 library::AnimateOptions options() {
@@ -248,7 +248,7 @@ TEST(AnimateToVideo, ReportsTheBilabialClosures) {
     AnimateOutputs out;
     out.curves = dir / "c.csv";
     const auto r = animate_to_video(
-        speech::read_transcript(fs::path(ORIS_TEST_DATA_DIR) / "library" / "bbaf2n.align", {}),
+        speech::read_transcript(fs::path(ORIS_TEST_DATA_DIR) / "speech" / "bbaf2n.align", {}),
         test::makehuman_library(),
         test::makehuman_face(),
         {},

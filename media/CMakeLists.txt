@@ -7,7 +7,8 @@ oris_add_module(media
     face_image.cpp
     plot.cpp
     video_encoder.cpp
-  PUBLIC oris::rig oris::render)
+  PUBLIC oris::rig oris::render
+  PRIVATE oris::speech)
 target_compile_options(oris_media PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ORIS_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale libswresample)

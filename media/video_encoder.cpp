@@ -6,15 +6,14 @@
 extern "C" {
 #include <libavcodec/avcodec.h>
 #include <libavformat/avformat.h>
-#include <libavutil/audio_fifo.h>
 #include <libavutil/channel_layout.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
-#include <libswresample/swresample.h>
 #include <libswscale/swscale.h>
 }
 
 #include "rig/vocab/errors.h"
+#include "speech/audio.h"
 
 namespace oris::media {
 namespace {
@@ -44,7 +43,8 @@ struct VideoEncoder::Impl {
     // audio
     AVCodecContext* aenc = nullptr;
     AVStream* astream = nullptr;
-    std::optional<std::filesystem::path> audio;
+    //! the audio track: interleaved floats at the file's own rate, at most 2 channels
+    std::optional<speech::DecodedAudio> audio;
 
     ~Impl() {
         if (out && !finished && (out->oformat->flags & AVFMT_NOFILE) == 0 && out->pb)
@@ -68,15 +68,14 @@ struct VideoEncoder::Impl {
         }
     }
 
-    void open_audio_encoder(AVCodecContext* dec) {
+    void open_audio_encoder() {
         const AVCodec* codec = avcodec_find_encoder(AV_CODEC_ID_AAC);
         if (!codec) throw IoError(name + ": FFmpeg has no AAC encoder");
         aenc = avcodec_alloc_context3(codec);
         aenc->sample_fmt = AV_SAMPLE_FMT_FLTP;
         aenc->bit_rate = 128000;
-        aenc->sample_rate = dec->sample_rate > 0 ? dec->sample_rate : 48000;
-        av_channel_layout_default(&aenc->ch_layout,
-                                  std::min(2, std::max(1, dec->ch_layout.nb_channels)));
+        aenc->sample_rate = audio->sample_rate;
+        av_channel_layout_default(&aenc->ch_layout, audio->channels);
         aenc->time_base = AVRational{1, aenc->sample_rate};
         if (out->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
         check(avcodec_open2(aenc, codec, nullptr), name + ": opening the AAC encoder");
@@ -85,124 +84,36 @@ struct VideoEncoder::Impl {
         astream->time_base = aenc->time_base;
     }
 
-    // Decodes the whole audio file, resamples it to the encoder's format and encodes it.
+    // Encodes the decoded audio in the encoder's frames (planar floats), the last one short.
     void mux_audio() {
-        AVFormatContext* in = nullptr;
-        const std::string an = audio->string();
-        check(avformat_open_input(&in, an.c_str(), nullptr, nullptr), an + ": cannot open audio");
-        struct InGuard {
-            AVFormatContext** p;
-            ~InGuard() { avformat_close_input(p); }
-        } in_guard{&in};
-        check(avformat_find_stream_info(in, nullptr), an + ": reading stream info");
-        const AVCodec* dcodec = nullptr;
-        const int si = av_find_best_stream(in, AVMEDIA_TYPE_AUDIO, -1, -1, &dcodec, 0);
-        check(si, an + ": no audio stream");
-        AVCodecContext* dec = avcodec_alloc_context3(dcodec);
-        struct DecGuard {
-            AVCodecContext** p;
-            ~DecGuard() { avcodec_free_context(p); }
-        } dec_guard{&dec};
-        check(avcodec_parameters_to_context(dec, in->streams[si]->codecpar),
-              an + ": decoder parameters");
-        check(avcodec_open2(dec, dcodec, nullptr), an + ": opening the audio decoder");
-
-        SwrContext* swr = nullptr;
-        check(swr_alloc_set_opts2(&swr,
-                                  &aenc->ch_layout,
-                                  aenc->sample_fmt,
-                                  aenc->sample_rate,
-                                  &dec->ch_layout,
-                                  dec->sample_fmt,
-                                  dec->sample_rate,
-                                  0,
-                                  nullptr),
-              an + ": resampler");
-        struct SwrGuard {
-            SwrContext** p;
-            ~SwrGuard() { swr_free(p); }
-        } swr_guard{&swr};
-        check(swr_init(swr), an + ": resampler");
-        AVAudioFifo* fifo =
-            av_audio_fifo_alloc(aenc->sample_fmt, aenc->ch_layout.nb_channels, 4096);
-        struct FifoGuard {
-            AVAudioFifo* p;
-            ~FifoGuard() { av_audio_fifo_free(p); }
-        } fifo_guard{fifo};
-        AVFrame* in_frame = av_frame_alloc();
-        AVFrame* out_frame = av_frame_alloc();
+        const std::vector<float>& samples = audio->floats;
+        const int channels = audio->channels;
+        const std::size_t total = audio->frames();
+        AVFrame* frame = av_frame_alloc();
         struct FrameGuard {
-            AVFrame** a;
-            AVFrame** b;
-            ~FrameGuard() {
-                av_frame_free(a);
-                av_frame_free(b);
+            AVFrame** p;
+            ~FrameGuard() { av_frame_free(p); }
+        } frame_guard{&frame};
+        const std::size_t frame_size =
+            static_cast<std::size_t>(aenc->frame_size > 0 ? aenc->frame_size : 1024);
+        for (std::size_t start = 0; start < total; start += frame_size) {
+            const std::size_t n = std::min(frame_size, total - start);
+            av_frame_unref(frame);
+            frame->nb_samples = static_cast<int>(n);
+            frame->format = aenc->sample_fmt;
+            frame->sample_rate = aenc->sample_rate;
+            check(av_channel_layout_copy(&frame->ch_layout, &aenc->ch_layout), name + ": layout");
+            check(av_frame_get_buffer(frame, 0), name + ": audio buffer");
+            for (int c = 0; c < channels; ++c) {
+                auto* plane = reinterpret_cast<float*>(frame->extended_data[c]);
+                for (std::size_t i = 0; i < n; ++i)
+                    plane[i] = samples[(start + i) * static_cast<std::size_t>(channels) +
+                                       static_cast<std::size_t>(c)];
             }
-        } frame_guard{&in_frame, &out_frame};
-        const int frame_size = aenc->frame_size > 0 ? aenc->frame_size : 1024;
-        int64_t next_pts = 0;
-
-        auto encode_from_fifo = [&](bool flush) {
-            while (av_audio_fifo_size(fifo) >= frame_size ||
-                   (flush && av_audio_fifo_size(fifo) > 0)) {
-                const int n = std::min(frame_size, av_audio_fifo_size(fifo));
-                av_frame_unref(out_frame);
-                out_frame->nb_samples = n;
-                out_frame->format = aenc->sample_fmt;
-                out_frame->sample_rate = aenc->sample_rate;
-                check(av_channel_layout_copy(&out_frame->ch_layout, &aenc->ch_layout),
-                      an + ": layout");
-                check(av_frame_get_buffer(out_frame, 0), an + ": audio buffer");
-                if (av_audio_fifo_read(fifo, reinterpret_cast<void**>(out_frame->data), n) < n)
-                    throw IoError(an + ": audio fifo read");
-                out_frame->pts = next_pts;
-                next_pts += n;
-                check(avcodec_send_frame(aenc, out_frame), name + ": encoding audio");
-                drain(aenc, astream);
-            }
-        };
-        auto convert = [&](const AVFrame* f) {
-            const int max_out = swr_get_out_samples(swr, f ? f->nb_samples : 0);
-            if (max_out <= 0) return;
-            uint8_t** buf = nullptr;
-            check(av_samples_alloc_array_and_samples(
-                      &buf, nullptr, aenc->ch_layout.nb_channels, max_out, aenc->sample_fmt, 0),
-                  an + ": audio buffer");
-            const int got = swr_convert(swr,
-                                        buf,
-                                        max_out,
-                                        f ? const_cast<const uint8_t**>(f->extended_data) : nullptr,
-                                        f ? f->nb_samples : 0);
-            if (got > 0) av_audio_fifo_write(fifo, reinterpret_cast<void**>(buf), got);
-            av_freep(&buf[0]);
-            av_freep(&buf);
-            check(got, an + ": resampling");
-        };
-        AVPacket* ipkt = av_packet_alloc();
-        struct PktGuard {
-            AVPacket** p;
-            ~PktGuard() { av_packet_free(p); }
-        } pkt_guard{&ipkt};
-        auto receive_all = [&] {
-            while (true) {
-                const int r = avcodec_receive_frame(dec, in_frame);
-                if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
-                check(r, an + ": decoding audio");
-                convert(in_frame);
-                encode_from_fifo(false);
-            }
-        };
-        while (av_read_frame(in, ipkt) >= 0) {
-            if (ipkt->stream_index == si) {
-                check(avcodec_send_packet(dec, ipkt), an + ": decoding audio");
-                receive_all();
-            }
-            av_packet_unref(ipkt);
+            frame->pts = static_cast<int64_t>(start);
+            check(avcodec_send_frame(aenc, frame), name + ": encoding audio");
+            drain(aenc, astream);
         }
-        avcodec_send_packet(dec, nullptr);
-        receive_all();
-        convert(nullptr);
-        encode_from_fifo(true);
         check(avcodec_send_frame(aenc, nullptr), name + ": flushing audio");
         drain(aenc, astream);
     }
@@ -217,7 +128,6 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path,
     Impl& m = *impl_;
     av_log_set_level(AV_LOG_ERROR);  // libx264 and the muxer are chatty at the default level
     m.name = path.string();
-    m.audio = audio;
     m.width = width & ~1;
     m.height = height & ~1;
     if (m.width < 2 || m.height < 2) throw InvalidInput(m.name + ": frame too small for H.264");
@@ -245,29 +155,15 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path,
     m.vstream->time_base = m.venc->time_base;
     m.vstream->avg_frame_rate = rate;
     if (audio) {
-        // the audio encoder's parameters come from the input file, opened once here for them
-        AVFormatContext* in = nullptr;
-        const std::string an = audio->string();
-        check(avformat_open_input(&in, an.c_str(), nullptr, nullptr), an + ": cannot open audio");
-        const int fi = avformat_find_stream_info(in, nullptr);
-        const AVCodec* dcodec = nullptr;
-        const int si =
-            fi < 0 ? fi : av_find_best_stream(in, AVMEDIA_TYPE_AUDIO, -1, -1, &dcodec, 0);
-        if (si < 0) {
-            avformat_close_input(&in);
-            check(si, an + ": no audio stream");
-        }
-        AVCodecContext* dec = avcodec_alloc_context3(dcodec);
-        avcodec_parameters_to_context(dec, in->streams[si]->codecpar);
+        // the whole track, decoded once by speech's decoder: the file's own rate, mono or stereo
+        // (a file it cannot decode is an IoError of the encoder, as every FFmpeg failure here)
         try {
-            m.open_audio_encoder(dec);
-        } catch (...) {
-            avcodec_free_context(&dec);
-            avformat_close_input(&in);
-            throw;
+            m.audio = speech::decode_audio(
+                *audio, {.max_channels = 2, .format = speech::SampleFormat::Float});
+        } catch (const InvalidInput& e) {
+            throw IoError(e.what());
         }
-        avcodec_free_context(&dec);
-        avformat_close_input(&in);
+        m.open_audio_encoder();
     }
     check(avio_open(&m.out->pb, m.name.c_str(), AVIO_FLAG_WRITE),
           m.name + ": cannot open for writing");

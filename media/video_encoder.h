@@ -1,6 +1,7 @@
 #pragma once
 // H.264 MP4 writing for `oris animate` (front end; FFmpeg's libavcodec/libavformat with libx264),
-// with an optional audio track decoded from any file FFmpeg reads and encoded as AAC.
+// with an optional audio track decoded from any file FFmpeg reads (speech::decode_audio, at the
+// file's own rate, downmixed to stereo when it has more channels) and encoded as AAC.
 
 #include <filesystem>
 #include <memory>
@@ -13,7 +14,7 @@ namespace oris::media {
 class VideoEncoder {
 public:
     //! Opens `path` for writing frames of width x height (made even by cropping) at `fps`.
-    //! \throw oris::IoError naming the file and the FFmpeg error.
+    //! \throw oris::IoError naming the file and the FFmpeg error (the audio file's too).
     VideoEncoder(const std::filesystem::path& path,
                  int width,
                  int height,

@@ -18,6 +18,7 @@ oris_add_module(speech
     formats/textgrid.cpp
     align.cpp
     synth.cpp
+    audio.cpp
   PRIVATE nlohmann_json::nlohmann_json)
 
 pkg_check_modules(ORIS_ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
@@ -33,3 +34,10 @@ foreach(_d IN LISTS ORIS_POCKETSPHINX_INCLUDE_DIRS)
 endforeach()
 target_include_directories(oris_speech SYSTEM PRIVATE ${_ps_inc})
 target_link_libraries(oris_speech PRIVATE ${ORIS_POCKETSPHINX_LINK_LIBRARIES})
+# audio decoding with FFmpeg's libraries (Debian libav*-dev), private and SYSTEM
+pkg_check_modules(ORIS_SPEECH_LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswresample)
+get_target_property(_av_inc PkgConfig::ORIS_SPEECH_LIBAV INTERFACE_INCLUDE_DIRECTORIES)
+if(_av_inc)
+  set_target_properties(PkgConfig::ORIS_SPEECH_LIBAV PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_av_inc}")
+endif()
+target_link_libraries(oris_speech PRIVATE PkgConfig::ORIS_SPEECH_LIBAV)

@@ -9,7 +9,6 @@
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +27,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
+#include "speech/audio.h"
 #include "speech/formats/formats.h"
 #include "speech/synth.h"
 #include "speech/phone_table.h"
@@ -51,12 +51,6 @@ constexpr int kSilentPeak = 64;
 constexpr std::size_t kFrameSamples = kAlignSampleRate / 100;
 // Shortest audio worth aligning: 10 frames.
 constexpr std::size_t kMinSamples = kAlignSampleRate / 10;
-
-std::string shell_quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
 
 // A new empty file of our own in the temporary folder (created exclusively, so nothing another
 // user placed there, such as a link, is ever written through).
@@ -202,36 +196,7 @@ std::vector<std::string> espeak_to_arpabet(std::string_view phonemes) {
 }
 
 std::vector<std::int16_t> read_audio_16k(const fs::path& path) {
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
-        throw IoError(path.string() + ": no such audio file");
-    TempFile err{temp_path(".err")};
-    // headerless .raw is pocketsphinx's convention: 16 kHz mono 16-bit little-endian
-    const std::string raw = path.extension() == ".raw" ? "-f s16le -ar 16000 -ac 1 " : "";
-    // "file:" so FFmpeg takes the name as a file even when it contains a colon ("take:1.wav")
-    // and never as another protocol ("concat:a.wav|b.wav")
-    const std::string input = "file:" + fs::absolute(path).string();
-    const std::string cmd = "ffmpeg -nostdin -v error " + raw + "-i " + shell_quote(input) +
-                            " -vn -ac 1 -ar " + std::to_string(kAlignSampleRate) +
-                            " -f s16le -acodec pcm_s16le - 2>" + shell_quote(err.path.string());
-    FILE* pipe = popen(cmd.c_str(), "r");
-    if (!pipe) throw IoError(path.string() + ": cannot run ffmpeg to decode the audio");
-    std::vector<std::int16_t> samples;
-    std::int16_t buf[8192];
-    std::size_t n = 0;
-    while ((n = std::fread(buf, sizeof buf[0], std::size(buf), pipe)) > 0)
-        samples.insert(samples.end(), buf, buf + n);
-    const int status = pclose(pipe);
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        throw IoError(path.string() + ": cannot run ffmpeg to decode the audio (is ffmpeg installed?)");
-    if (status != 0 || samples.empty()) {
-        std::ifstream in(err.path);
-        std::string line;
-        std::getline(in, line);
-        throw InvalidInput(path.string() + ": not an audio file FFmpeg can decode" +
-                           (line.empty() ? std::string(" (no audio stream)") : ": " + line));
-    }
-    return samples;
+    return decode_audio(path, {.sample_rate = kAlignSampleRate, .channels = 1}).int16;
 }
 
 std::vector<std::string> text_words(const std::string& text) {

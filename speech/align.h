@@ -75,8 +75,9 @@ inline constexpr double kLoudFrameDb = 20.0;
 //! and pocketsphinx recordings 0.00-0.28; unrelated or truncated texts 0.31-0.64.
 inline constexpr double kLowConfidenceScore = 0.3;
 
-//! Reads any audio FFmpeg can decode (through the `ffmpeg` program) as 16 kHz mono 16-bit; a
-//! headerless `.raw` file is taken as 16 kHz mono 16-bit little-endian (pocketsphinx's test data).
+//! Reads any audio FFmpeg can decode as 16 kHz mono 16-bit: decode_audio(path, {16000, 1})
+//! (speech/audio.h); a headerless `.raw` file is taken as 16 kHz mono 16-bit little-endian
+//! (pocketsphinx's test data).
 //! \throw oris::IoError for a missing or unreadable file; oris::InvalidInput naming the file for
 //! a format FFmpeg cannot decode or a file with no audio.
 std::vector<std::int16_t> read_audio_16k(const std::filesystem::path& path);

@@ -19,7 +19,7 @@ declare -A allowed=(
     [capture]="rig/vocab rig/track_io.h speech"
     [fit]="rig"
     [library]="rig speech"
-    [media]="rig render"
+    [media]="rig render speech"
     [author]="rig speech fit library render media"
     [produce]="rig speech library render media"
 )
@@ -65,8 +65,12 @@ check "Ceres is fit's own (and private: not in fit's public headers)" '#include 
       $(all_but fit) $(find fit -maxdepth 1 -name '*.h')
 check "pocketsphinx and espeak-ng are speech's own, and private to its sources" \
       '#include *<(pocketsphinx|sphinxbase|espeak-ng|espeak)' $(all_but speech) $(find speech -maxdepth 1 -name '*.h')
-check "FFmpeg and Cairo are media's own, and private to its sources" \
-      '#include *<(libav[a-z]*|libsw[a-z]*|cairo)/?' $(all_but media) $(find media -maxdepth 1 -name '*.h')
+# FFmpeg: speech decodes audio (speech/audio.cpp), media encodes video
+check "FFmpeg is media's and speech's own, and private to their sources" \
+      '#include *<(libav[a-z]*|libsw[a-z]*)/?' $(all_but media | grep -v '^speech/') \
+      $(find media speech -maxdepth 1 -name '*.h')
+check "Cairo is media's own, and private to its sources" \
+      '#include *<cairo/?' $(all_but media) $(find media -maxdepth 1 -name '*.h')
 check "CLI11 is the front end's own" '#include *<CLI/' $(all_but cli)
 check "render has no mesh code of rig" '#include *"rig/[a-z_]+\.h"' $(sources render)
 

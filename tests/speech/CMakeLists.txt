@@ -4,7 +4,8 @@ add_executable(speech_test
   phone_table_test.cpp
   phonemes_test.cpp
   transcript_test.cpp
-  align_test.cpp)
+  align_test.cpp
+  audio_test.cpp)
 target_link_libraries(speech_test PRIVATE oris::speech oris::library nlohmann_json::nlohmann_json GTest::gtest_main oris_warnings)
 target_compile_definitions(speech_test PRIVATE ${ORIS_TEST_DEFS} ORIS_BINARY="$<TARGET_FILE:oris>")
 target_include_directories(speech_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

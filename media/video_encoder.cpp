@@ -14,15 +14,12 @@ extern "C" {
 
 #include "rig/vocab/errors.h"
 #include "speech/audio.h"
+#include "speech/detail/av_error.h"
 
 namespace oris::media {
 namespace {
 
-std::string av_error(int code) {
-    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, buf, sizeof buf);
-    return buf;
-}
+using oris::detail::av_error;
 
 void check(int ret, const std::string& what) {
     if (ret < 0) throw IoError(what + ": " + av_error(ret));

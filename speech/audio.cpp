@@ -15,17 +15,14 @@ extern "C" {
 }
 
 #include "rig/vocab/errors.h"
+#include "speech/detail/av_error.h"
 
 namespace fs = std::filesystem;
 
 namespace oris::speech {
 namespace {
 
-std::string av_error(int code) {
-    char buf[AV_ERROR_MAX_STRING_SIZE] = {0};
-    av_strerror(code, buf, sizeof buf);
-    return buf;
-}
+using oris::detail::av_error;
 
 // The FFmpeg objects of one decode, freed whatever happens.
 struct Decoding {

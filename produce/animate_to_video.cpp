@@ -14,6 +14,7 @@
 #include "rig/mesh.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/format.h"
+#include "speech/phone_table.h"
 #include "speech/synth.h"
 
 namespace oris::produce {
@@ -30,9 +31,7 @@ double worst_bilabial_openness(const speech::PhonemeTimeline& timeline,
                                double fps) {
     double worst = -INFINITY;
     for (const auto& p : timeline.phones) {
-        if (!library::is_closure_code(p.code) || p.code == library::viseme_index("f") ||
-            p.code == library::viseme_index("v"))
-            continue;
+        if (speech::lip_class(p.code) != speech::LipClass::Bilabial) continue;
         const double t = (p.start_s + p.end_s) / 2;
         const auto i = std::min(lips.size() - 1, static_cast<std::size_t>(std::lround(t * fps)));
         worst = std::max(worst, lips[i][LipDim::Openness].value_or(NAN));

@@ -13,8 +13,6 @@
 
 namespace oris::speech {
 
-bool is_silence(const std::string& label) { return is_pause_label(label); }
-
 std::string plain_phone(const std::string& phone) {
     std::string p = to_lower_ascii(phone);
     if (!p.empty() && std::isdigit(static_cast<unsigned char>(p.back()))) p.pop_back();
@@ -50,7 +48,7 @@ std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
     bool words = kind == LabelKind::Words;
     if (kind == LabelKind::Auto)
         words = file_words || !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
-                    return is_arpabet(l.label) || is_silence(l.label);
+                    return is_arpabet(l.label) || is_pause_label(l.label);
                 });
     return words ? expand_to_phones(labels, PronouncingDictionary::read(dictionary))
                  : phones_as_given(labels);
@@ -71,7 +69,7 @@ std::vector<double> phone_boundaries(double start_s, double end_s, const std::ve
 std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, const PronouncingDictionary& dict) {
     std::vector<TimedLabel> out;
     for (const auto& w : words) {
-        if (is_silence(w.label)) {
+        if (is_pause_label(w.label)) {
             out.push_back({w.start_s, w.end_s, "sil"});
             continue;
         }
@@ -90,7 +88,7 @@ std::vector<TimedLabel> expand_to_phones(const std::vector<TimedLabel>& words, c
 std::vector<TimedLabel> phones_as_given(const std::vector<TimedLabel>& labels) {
     std::vector<TimedLabel> out;
     for (const auto& l : labels) {
-        if (is_silence(l.label)) {
+        if (is_pause_label(l.label)) {
             out.push_back({l.start_s, l.end_s, "sil"});
             continue;
         }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "speech/phone_table.h"
+#include "speech/phonemes.h"
 #include "speech/pronouncing_dictionary.h"
 
 namespace oris::speech {
@@ -28,9 +29,6 @@ inline constexpr double kAlignTicksPerSecond = 25000.0;
 //! case. \throw oris::IoError when the file cannot be read; oris::InvalidInput naming file and line
 //! for a malformed line, end < start, overlapping labels, or a transcript without labels.
 std::vector<TimedLabel> read_timed_labels(const std::filesystem::path& path);
-
-//! True for a pause label: is_pause_label (speech/phonemes.h), the one silence set.
-bool is_silence(const std::string& label);
 
 //! True for an ARPAbet phone, optionally with a stress digit (aa1, p, ng).
 bool is_arpabet(const std::string& label);

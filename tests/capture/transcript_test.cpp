@@ -33,7 +33,7 @@ TEST(Transcript, ReadsGridAlignInTicks) {
     EXPECT_EQ(t[1].label, "set");
     EXPECT_NEAR(t[1].start_s, 0.49, kTimeTol);
     EXPECT_NEAR(t[1].end_s, 0.77, kTimeTol);
-    EXPECT_TRUE(is_silence(t[0].label));
+    EXPECT_TRUE(is_pause_label(t[0].label));
 }
 
 TEST(Transcript, ReadsTsvInSeconds) {

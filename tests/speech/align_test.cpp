@@ -334,7 +334,7 @@ TEST(Align, GridClipMatchesTheCorpusWordAlignment) {
     const auto ref = oris::speech::read_timed_labels(kData / "swwp2s.align");
     std::vector<oris::speech::TimedLabel> words;
     for (const auto& r : ref)
-        if (!oris::speech::is_silence(r.label)) words.push_back(r);
+        if (!oris::speech::is_pause_label(r.label)) words.push_back(r);
     ASSERT_EQ(a.words.size(), words.size());
     for (std::size_t i = 0; i < words.size(); ++i) {
         EXPECT_EQ(a.words[i].label, words[i].label);

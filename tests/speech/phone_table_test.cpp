@@ -211,7 +211,6 @@ TEST(PhoneTable, OneEspeakTableGivesBothOldTables) {
 TEST(PhoneTable, OneSilenceSet) {
     for (const auto l : kPauseLabels) {
         EXPECT_TRUE(is_pause_label(l)) << l;
-        EXPECT_TRUE(is_silence(std::string(l))) << l;
         for (auto set : {PhoneSet::Arpabet, PhoneSet::Timit, PhoneSet::Dectalk})
             EXPECT_EQ(map_phone(l, set), 0) << l;
     }

@@ -70,6 +70,8 @@ oris_add_module(rig
   PRIVATE nlohmann_json::nlohmann_json)
 # GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's Property.hh when inlined here.
 target_compile_options(oris_rig PRIVATE -Wno-maybe-uninitialized)
+find_package(ZLIB REQUIRED)  # meshes may be gzip-compressed (<name>.obj.gz)
+target_link_libraries(oris_rig PRIVATE ZLIB::ZLIB)
 
 # ---- render: headless EGL + OpenGL 3.3 core --------------------------------------------------
 oris_add_module(render

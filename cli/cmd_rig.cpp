@@ -10,8 +10,7 @@
 namespace oris::cli {
 
 void add_rig_command(CLI::App& app, Report& report) {
-    auto* rig_cmd = app.add_subcommand("rig", "build and inspect muscle rigs");
-    rig_cmd->require_subcommand(1);
+    auto* rig_cmd = &subcommand_group(app, "rig", "build and inspect muscle rigs");
     auto* place = rig_cmd->add_subcommand("place", "place the 25 muscles and the jaw on a mesh from its landmarks");
     struct Opts {
         std::string mesh, landmarks, out, unit = "cm", lip_line, id;

@@ -19,6 +19,14 @@ std::filesystem::path samples_dir() {
     return std::filesystem::path(ORIS_SOURCE_DIR) / "samples";
 }
 
+CLI::App& subcommand_group(CLI::App& app, const std::string& name, const std::string& description) {
+    const auto same = app.get_subcommands([&](CLI::App* sub) { return sub->get_name() == name; });
+    if (!same.empty()) return *same.front();
+    CLI::App* group = app.add_subcommand(name, description);
+    group->require_subcommand(1);
+    return *group;
+}
+
 Activations parse_set(const std::string& spec, const rig::Rig& rig) {
     Activations a;
     std::stringstream ss(spec);

@@ -41,6 +41,10 @@ nlohmann::ordered_json contractions_json(const Activations& a);
 //! A DECtalk code given to --viseme ("" = rest). \throw oris::InvalidInput naming the option.
 int parse_viseme(const std::string& code);
 
+//! The subcommand group `name` of `app` (e.g. `oris eval`, `oris rig`), made on first use, so
+//! several cmd_*.cpp files can each add their subcommands to one group.
+CLI::App& subcommand_group(CLI::App& app, const std::string& name, const std::string& description);
+
 //! The folder with the bundled samples: $ORIS_SAMPLES, else the source tree's samples/.
 std::filesystem::path samples_dir();
 

@@ -5,10 +5,15 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
+
+#include <unistd.h>
+#include <zlib.h>
 
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
@@ -39,8 +44,8 @@ long declared_obj_vertices(const std::filesystem::path& path) {
 }
 
 // OBJ lines OpenMesh would accept but misread: a vertex with fewer than 3 numbers.
-void check_obj_syntax(const std::filesystem::path& path) {
-    std::ifstream in(path);
+void check_obj_syntax(const std::filesystem::path& file, const std::string& name) {
+    std::ifstream in(file);
     std::string line;
     int line_no = 0;
     long vertices = 0;
@@ -53,7 +58,7 @@ void check_obj_syntax(const std::filesystem::path& path) {
         if (tag == "v") {
             double x, y, z;
             if (!(ss >> x >> y >> z))
-                throw IoError(path.string() + ":" + std::to_string(line_no) +
+                throw IoError(name + ":" + std::to_string(line_no) +
                               ": vertex line needs three numbers: '" + line + "'");
             ++vertices;
         } else if (tag == "f") {
@@ -65,17 +70,17 @@ void check_obj_syntax(const std::filesystem::path& path) {
                 try {
                     idx = std::stol(tok.substr(0, tok.find('/')));
                 } catch (const std::exception&) {
-                    throw IoError(path.string() + ":" + std::to_string(line_no) +
+                    throw IoError(name + ":" + std::to_string(line_no) +
                                   ": face index is not a number: '" + tok + "'");
                 }
                 if (idx == 0 || (idx > 0 && idx > vertices) || (idx < 0 && -idx > vertices))
-                    throw InvalidInput(path.string() + ":" + std::to_string(line_no) +
+                    throw InvalidInput(name + ":" + std::to_string(line_no) +
                                        ": face references vertex " + std::to_string(idx) +
                                        ", but only " + std::to_string(vertices) +
                                        " vertices are defined before it");
             }
             if (corners < 3)
-                throw IoError(path.string() + ":" + std::to_string(line_no) +
+                throw IoError(name + ":" + std::to_string(line_no) +
                               ": a face needs at least 3 vertices");
         }
     }
@@ -92,44 +97,43 @@ LengthUnit parse_unit(const std::string& name) {
     return LengthUnit{it->first, it->second};
 }
 
-Mesh read_mesh(const std::filesystem::path& path, const LengthUnit& unit) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (!fs::is_regular_file(path, ec))
-        throw IoError(path.string() + ": no such mesh file");
-    const std::string ext = lower_extension(path);
+namespace {
+
+// Reads `file` (a plain mesh file) and names it `name` in errors and in Mesh::source.
+Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name, const std::string& ext,
+                     const LengthUnit& unit) {
     if (!is_mesh_ext(ext))
-        throw IoError(path.string() + ": unsupported mesh format '" + ext +
-                      "' (expected .obj, .ply, .off or .stl)");
-    if (ext == ".obj") check_obj_syntax(path);
+        throw IoError(name + ": unsupported mesh format '" + ext +
+                      "' (expected .obj, .ply, .off or .stl, optionally gzip-compressed as .obj.gz ...)");
+    if (ext == ".obj") check_obj_syntax(file, name);
 
     OMesh om;
     OpenMesh::IO::Options opt;
     // OpenMesh prints warnings about skipped lines to its own log stream; we check results instead.
     omerr().disable();
     omlog().disable();
-    const bool ok = OpenMesh::IO::read_mesh(om, path.string(), opt);
-    if (!ok) throw IoError(path.string() + ": cannot parse mesh file");
-    if (om.n_vertices() == 0) throw IoError(path.string() + ": mesh has no vertices");
-    if (om.n_faces() == 0) throw InvalidInput(path.string() + ": mesh has no faces");
+    const bool ok = OpenMesh::IO::read_mesh(om, file.string(), opt);
+    if (!ok) throw IoError(name + ": cannot parse mesh file");
+    if (om.n_vertices() == 0) throw IoError(name + ": mesh has no vertices");
+    if (om.n_faces() == 0) throw InvalidInput(name + ": mesh has no faces");
     if (ext == ".obj") {
-        const long declared = declared_obj_vertices(path);
+        const long declared = declared_obj_vertices(file);
         // OpenMesh appends copies of vertices that make a face non-manifold; the original ones
         // keep their order, so only fewer vertices than declared is an error.
         if (static_cast<long>(om.n_vertices()) < declared)
-            throw IoError(path.string() + ": read " + std::to_string(om.n_vertices()) +
+            throw IoError(name + ": read " + std::to_string(om.n_vertices()) +
                           " vertices but the file declares " + std::to_string(declared));
     }
 
     Mesh mesh;
     mesh.unit = unit;
-    mesh.source = path.string();
+    mesh.source = name;
     mesh.positions.reserve(om.n_vertices());
     for (auto vh : om.vertices()) {
         const auto& p = om.point(vh);
         const glm::dvec3 q(p[0] * unit.mm, p[1] * unit.mm, p[2] * unit.mm);
         if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
-            throw InvalidInput(path.string() + ": vertex " + std::to_string(vh.idx()) +
+            throw InvalidInput(name + ": vertex " + std::to_string(vh.idx()) +
                                " has a non-finite coordinate");
         mesh.positions.push_back(q);
     }
@@ -140,6 +144,54 @@ Mesh read_mesh(const std::filesystem::path& path, const LengthUnit& unit) {
         mesh.faces.push_back(std::move(f));
     }
     return mesh;
+}
+
+// A .gz mesh is inflated into a temporary file of the inner extension, read, and removed.
+void gunzip_to(const std::filesystem::path& gz, const std::filesystem::path& out) {
+    gzFile in = gzopen(gz.string().c_str(), "rb");
+    if (!in) throw IoError(gz.string() + ": cannot open");
+    std::ofstream os(out, std::ios::binary);
+    if (!os) {
+        gzclose(in);
+        throw IoError(out.string() + ": cannot write a temporary file");
+    }
+    std::vector<char> buf(1 << 16);
+    for (;;) {
+        const int n = gzread(in, buf.data(), static_cast<unsigned>(buf.size()));
+        if (n < 0) {
+            int code = 0;
+            const std::string why = gzerror(in, &code);
+            gzclose(in);
+            throw IoError(gz.string() + ": not a valid gzip file (" + why + ")");
+        }
+        if (n == 0) break;
+        os.write(buf.data(), n);
+    }
+    int code = Z_OK;
+    const std::string why = gzerror(in, &code);
+    gzclose(in);
+    if (code != Z_OK && code != Z_STREAM_END)
+        throw IoError(gz.string() + ": truncated or damaged gzip file (" + why + ")");
+    if (!os.flush()) throw IoError(out.string() + ": cannot write a temporary file");
+}
+
+}  // namespace
+
+Mesh read_mesh(const std::filesystem::path& path, const LengthUnit& unit) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec))
+        throw IoError(path.string() + ": no such mesh file");
+    if (lower_extension(path) != ".gz") return read_plain_mesh(path, path.string(), lower_extension(path), unit);
+    const std::string inner = lower_extension(path.stem());
+    if (!is_mesh_ext(inner))
+        throw IoError(path.string() + ": a compressed mesh must be named <name>.obj.gz, .ply.gz, .off.gz or .stl.gz");
+    static std::atomic<unsigned> counter{0};  // one temporary name per call, also across threads
+    TemporaryFile tmp(fs::temp_directory_path() / ("oris-mesh-" + std::to_string(::getpid()) + "-" +
+                                                    std::to_string(counter++) + ".tmp"),
+                      inner);
+    gunzip_to(path, tmp.path());
+    return read_plain_mesh(tmp.path(), path.string(), inner, unit);
 }
 
 void write_mesh(const std::filesystem::path& path,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include "rig/landmarks.h"
@@ -61,6 +62,26 @@ TEST(Mesh, WriteReadRoundTripKeepsOrderAndUnit) {
             ASSERT_NEAR(glm::length(back.positions[v] - moved[v]), 0.0, kFileTolMm) << v;
         EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
     }
+}
+
+TEST(Mesh, GzipCompressedMeshReadsLikeThePlainFile) {
+    const auto plain = test::samples() / "mediapipe/canonical_face_model_open_mouth.obj";
+    const auto gz = tmp_dir() / "face.obj.gz";
+    ASSERT_EQ(std::system(("gzip -c '" + plain.string() + "' > '" + gz.string() + "'").c_str()), 0);
+    const auto a = read_mesh(plain, parse_unit("cm"));
+    const auto b = read_mesh(gz, parse_unit("cm"));
+    EXPECT_EQ(b.faces, a.faces);
+    EXPECT_EQ(b.positions, a.positions) << "the same bytes give the same numbers";
+    EXPECT_EQ(b.source, gz.string()) << "the mesh is named by the file the user gave";
+
+    const auto bad = tmp_dir() / "broken.obj.gz";
+    write_text(bad, std::string("\x1f\x8b\x08\x00garbage", 12));
+    const auto msg = message_of<IoError>([&] { read_mesh(bad, parse_unit("mm")); });
+    EXPECT_NE(msg.find(bad.string()), std::string::npos) << msg;
+    const auto unnamed = tmp_dir() / "face.gz";
+    write_text(unnamed, "x");
+    EXPECT_NE(message_of<IoError>([&] { read_mesh(unnamed, parse_unit("mm")); }).find(".obj.gz"),
+              std::string::npos);
 }
 
 TEST(Mesh, SubdivisionQuadruplesTriangles) {

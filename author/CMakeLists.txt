@@ -4,8 +4,9 @@
 oris_add_module(author
   SOURCES
     build.cpp
+    corpus_build.cpp
     refit.cpp
     validate.cpp
     report_html.cpp
-  PUBLIC oris::fit oris::library oris::media oris::render oris::rig oris::speech)
+  PUBLIC oris::capture oris::fit oris::library oris::media oris::render oris::rig oris::speech)
 target_compile_options(oris_author PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

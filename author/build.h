@@ -26,6 +26,11 @@ struct BuildOptions {
     fit::TargetUnit unit = fit::TargetUnit::Normalised;  //!< which of the targets' values to fit
     double tolerance_mm = 0.5;  //!< a residual beyond this is reported out of reach
     std::optional<BaseLibrary> base;
+    //! Fit the codes no target covers instead of leaving them at rest or at the base's entry:
+    //! from the observed codes of the same lip class (the median of their targets), else from the
+    //! base's entry target rescaled to the observed amplitudes (needs a base with targets: the
+    //! starter library). Filled entries' provenance method starts with "filled".
+    bool fill_uncovered = false;
 };
 
 //! One viseme fitted to a target.
@@ -38,10 +43,21 @@ struct FittedViseme {
     std::vector<fit::DimensionMiss> out_of_reach;  //!< worst first
 };
 
+//! A code no target covered, filled by fitting a derived target.
+struct FilledViseme {
+    std::string code;
+    std::string from;  //!< "class <lip class>: codes ..." or "starter rescaled"
+    double max_residual_mm = 0;
+};
+
 struct BuildReport {
     library::VisemeLibrary library;    //!< for the rig; the caller writes it
     std::vector<FittedViseme> fitted;  //!< in DECtalk code order
     std::vector<std::string> uncovered;  //!< codes no target covers, in code order
+    std::vector<FilledViseme> filled;    //!< of those, the ones filled (fill_uncovered)
+    //! Per dimension: observed amplitude / starter amplitude (mean |normalised| over the codes
+    //! both have), by which starter targets are rescaled; empty when not used.
+    LipDimensions starter_scale;
     std::vector<std::string> unmapped;   //!< target labels that are no phone of the targets' set
     std::vector<std::string> notes;      //!< what was ignored or replaced, and why
     double worst_residual_mm = 0;        //!< over the fitted visemes

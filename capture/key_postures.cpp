@@ -127,14 +127,28 @@ void write_targets(const std::filesystem::path& path, const LipTrack& track, con
     j["source"] = track.source;
     j["phone_set"] = "arpabet";
     const double s_mm = track.face_scale_px * track.mm_per_px;
-    j["face_scale_mm"] = s_mm > 0 && std::isfinite(s_mm) ? nlohmann::ordered_json(s_mm) : nlohmann::ordered_json();
+    const auto scale = s_mm > 0 && std::isfinite(s_mm) ? nlohmann::ordered_json(s_mm) : nlohmann::ordered_json();
+    j["face_scale_mm"] = scale;
+    // The clip and every key posture, so `oris pool` can pool clips exactly (fit/viseme_pool.h).
+    j["sources"] = nlohmann::ordered_json::array({{{"clip", track.source}, {"talker", ""}, {"face_scale_mm", scale}}});
     nlohmann::ordered_json t = nlohmann::ordered_json::object();
-    for (const auto& p : targets)
-        t[p.phone] = {{"mm", jsonio::lip_dims_to_json(p.mean_mm, "targets." + p.phone + ".mm")},
-                      {"normalised", jsonio::lip_dims_to_json(p.mean_normalised, "targets." + p.phone + ".normalised")},
-                      {"spread_mm", jsonio::lip_dims_to_json(p.spread_mm, "targets." + p.phone + ".spread_mm")},
+    for (const auto& p : targets) {
+        const std::string where = "targets." + p.phone;
+        nlohmann::ordered_json obs = nlohmann::ordered_json::array();
+        for (int f : p.frames) {
+            const auto& fr = track.frames[static_cast<std::size_t>(f)];
+            obs.push_back({{"clip", track.source},
+                           {"frame", f},
+                           {"mm", jsonio::lip_dims_to_json(fr.mm, where + ".observations.mm")},
+                           {"normalised", jsonio::lip_dims_to_json(fr.normalised, where + ".observations.normalised")}});
+        }
+        t[p.phone] = {{"mm", jsonio::lip_dims_to_json(p.mean_mm, where + ".mm")},
+                      {"normalised", jsonio::lip_dims_to_json(p.mean_normalised, where + ".normalised")},
+                      {"spread_mm", jsonio::lip_dims_to_json(p.spread_mm, where + ".spread_mm")},
                       {"samples", p.samples},
-                      {"frames", p.frames}};
+                      {"frames", p.frames},
+                      {"observations", obs}};
+    }
     j["targets"] = t;
     write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }

@@ -8,6 +8,7 @@ add_executable(oris
   cmd_demo.cpp
   cmd_capture.cpp
   cmd_fit.cpp
+  cmd_build.cpp
   cmd_library.cpp
   cmd_animate.cpp
   cmd_speech.cpp)

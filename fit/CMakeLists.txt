@@ -7,6 +7,7 @@ oris_add_module(fit
     fit_pose.cpp
     fit_track.cpp
     viseme_targets.cpp
+    viseme_pool.cpp
     activation_track_io.cpp
   PUBLIC oris::rig
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)

@@ -61,6 +61,7 @@ ordered_json entry_to_json(const LibraryEntry& e, const std::string& where) {
                                                              where + ".provenance.fit_residual_mm"))
                               : ordered_json(nullptr);
         pj["method"] = p.method;
+        if (!p.clips.empty()) pj["clips"] = p.clips;
         j["provenance"] = pj;
     }
     return j;
@@ -76,6 +77,75 @@ const json& member(const json& j, const char* key, const std::string& where) {
 double number(const json& j, const std::string& where) {
     if (!j.is_number()) throw InvalidInput(where + ": expected a number, got " + j.dump());
     return finite_or_throw(j.get<double>(), where);
+}
+
+std::vector<std::string> strings(const json& j, const std::string& where) {
+    if (!j.is_array()) throw InvalidInput(where + ": expected an array of strings");
+    std::vector<std::string> out;
+    for (const auto& s : j) {
+        if (!s.is_string()) throw InvalidInput(where + ": expected strings, got " + s.dump());
+        out.push_back(s.get<std::string>());
+    }
+    return out;
+}
+
+std::string text_field(const json& j, const char* key, const std::string& where) {
+    const json& v = member(j, key, where);
+    if (!v.is_string()) throw InvalidInput(where + "." + key + ": expected a string");
+    return v.get<std::string>();
+}
+
+int count_field(const json& j, const char* key, const std::string& where) {
+    const json& v = member(j, key, where);
+    if (!v.is_number_integer() || v.get<int>() < 0)
+        throw InvalidInput(where + "." + key + ": expected an integer >= 0");
+    return v.get<int>();
+}
+
+ordered_json build_to_json(const BuildRecord& b) {
+    ordered_json clips = ordered_json::array();
+    for (const auto& c : b.clips)
+        clips.push_back({{"clip", c.clip}, {"talker", c.talker}, {"timings", c.timings}, {"frames", c.frames},
+                         {"valid", c.valid}, {"segments", c.segments}, {"key_postures", c.key_postures},
+                         {"status", c.status}});
+    ordered_json cov = ordered_json::array();
+    for (const auto& r : b.coverage)
+        cov.push_back({{"code", r.code}, {"observed", r.observed}, {"labels", r.labels}, {"method", r.method},
+                       {"residual_mm", r.residual_mm ? ordered_json(finite_or_throw(*r.residual_mm, "build.coverage." + r.code))
+                                                     : ordered_json(nullptr)},
+                       {"outliers", r.outliers}});
+    return {{"clips", clips}, {"coverage", cov}};
+}
+
+BuildRecord build_from_json(const json& j) {
+    if (!j.is_object()) throw InvalidInput("build: expected an object");
+    BuildRecord b;
+    const json& clips = member(j, "clips", "build");
+    if (!clips.is_array()) throw InvalidInput("build.clips: expected an array");
+    for (std::size_t i = 0; i < clips.size(); ++i) {
+        const std::string w = "build.clips[" + std::to_string(i) + "]";
+        const json& c = clips[i];
+        b.clips.push_back({text_field(c, "clip", w), text_field(c, "talker", w), text_field(c, "timings", w),
+                           count_field(c, "frames", w), count_field(c, "valid", w), count_field(c, "segments", w),
+                           count_field(c, "key_postures", w), text_field(c, "status", w)});
+    }
+    const json& cov = member(j, "coverage", "build");
+    if (!cov.is_array()) throw InvalidInput("build.coverage: expected an array");
+    for (std::size_t i = 0; i < cov.size(); ++i) {
+        const std::string w = "build.coverage[" + std::to_string(i) + "]";
+        const json& r = cov[i];
+        CoverageRow row;
+        row.code = text_field(r, "code", w);
+        if (viseme_index(row.code) < 0) throw InvalidInput(w + ".code: unknown DECtalk code '" + row.code + "'");
+        row.observed = count_field(r, "observed", w);
+        row.labels = strings(member(r, "labels", w), w + ".labels");
+        row.method = text_field(r, "method", w);
+        const json& res = member(r, "residual_mm", w);
+        if (!res.is_null()) row.residual_mm = number(res, w + ".residual_mm");
+        row.outliers = count_field(r, "outliers", w);
+        b.coverage.push_back(std::move(row));
+    }
+    return b;
 }
 
 LibraryEntry entry_from_json(const json& j, const std::string& where) {
@@ -140,6 +210,7 @@ LibraryEntry entry_from_json(const json& j, const std::string& where) {
             if (!p.at("method").is_string()) throw InvalidInput(w + ".method: expected a string");
             pr.method = p.at("method").get<std::string>();
         }
+        if (p.contains("clips")) pr.clips = strings(p.at("clips"), w + ".clips");
         e.provenance = pr;
     }
     return e;
@@ -211,6 +282,7 @@ VisemeLibrary parse_library(std::string_view text, const std::string& name) {
                     entry_from_json(emo.at(en), "emotions." + en);
         }
         if (!missing.empty()) throw InvalidInput("emotions: missing " + missing);
+        if (j.contains("build")) lib.build = build_from_json(j.at("build"));
         return lib;
     } catch (const InvalidInput& e) {
         std::string msg = e.what();
@@ -247,6 +319,7 @@ std::string library_to_json(const VisemeLibrary& lib) {
         emo[en] = entry_to_json(lib.emotions[static_cast<std::size_t>(i)], "emotions." + en);
     }
     j["emotions"] = emo;
+    if (lib.build) j["build"] = build_to_json(*lib.build);
     return j.dump(2) + "\n";
 }
 

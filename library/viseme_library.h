@@ -11,7 +11,11 @@
 //!         "targets": {"mm": {"width": ..., ...}, "normalised": {...}}   (optional; dims as in
 //!                    rig/vocab/lip_dimensions.h, null = not observed)
 //!         "provenance": {"source": "clip.mpg", "frames": [..], "samples": n,
-//!                        "spread_mm": {...}, "fit_residual_mm": x, "method": "..."}  (optional)}
+//!                        "spread_mm": {...}, "fit_residual_mm": x, "method": "...",
+//!                        "clips": [clip of each frame]}  (optional; clips only when pooled)}
+//! Optional "build" (a corpus build, `oris build`): {"clips": [{"clip", "talker", "timings",
+//!   "frames", "valid", "segments", "key_postures", "status"}], "coverage": [{"code", "observed",
+//!   "labels", "method", "residual_mm", "outliers"}]}.
 
 #include <array>
 #include <filesystem>
@@ -43,6 +47,7 @@ struct Provenance {
     LipDimensions spread_mm;           //!< standard deviation per dimension over the samples
     std::optional<double> fit_residual_mm;
     std::string method;                //!< e.g. "fit", "refit", "recipe docs/model.md 8.3"
+    std::vector<std::string> clips;    //!< pooled entries: the clip of each frame (else empty)
 };
 
 struct LibraryEntry {
@@ -52,12 +57,38 @@ struct LibraryEntry {
     std::optional<Provenance> provenance;
 };
 
+//! One clip of a corpus build and what became of it.
+struct BuildClip {
+    std::string clip;
+    std::string talker;   //!< "" = not known
+    std::string timings;  //!< where its phone timings came from (or "" when it was not used)
+    int frames = 0, valid = 0, segments = 0, key_postures = 0;
+    std::string status;   //!< "used", or the warning that left it out
+};
+
+//! One viseme of the coverage table.
+struct CoverageRow {
+    std::string code;
+    int observed = 0;                  //!< key postures pooled for it
+    std::vector<std::string> labels;   //!< the phone labels pooled into it
+    std::string method;                //!< the entry's provenance method (observed, filled, rest)
+    std::optional<double> residual_mm; //!< worst fit residual
+    int outliers = 0;
+};
+
+//! How `oris build` made a library: its clips and the coverage table.
+struct BuildRecord {
+    std::vector<BuildClip> clips;
+    std::vector<CoverageRow> coverage;  //!< in DECtalk code order
+};
+
 struct VisemeLibrary {
     int version = kLibraryFormatVersion;
     std::string rig_id;
     double face_scale_mm = 0;
     std::array<LibraryEntry, kVisemeCount> visemes{};
     std::array<LibraryEntry, kEmotionCount> emotions{};
+    std::optional<BuildRecord> build;
 };
 
 //! Index of an emotion name or -1.

@@ -50,8 +50,10 @@ std::vector<TimedLabel> read_phone_segments(const std::filesystem::path& path,
         words = file_words || !std::all_of(labels.begin(), labels.end(), [](const auto& l) {
                     return is_arpabet(l.label) || is_pause_label(l.label);
                 });
-    return words ? expand_to_phones(labels, PronouncingDictionary::read(dictionary))
-                 : phones_as_given(labels);
+    if (!words) return phones_as_given(labels);
+    // The default dictionary is read once per process (a corpus build reads many transcripts).
+    if (dictionary == kDefaultDictionaryPath) return expand_to_phones(labels, PronouncingDictionary::cmu());
+    return expand_to_phones(labels, PronouncingDictionary::read(dictionary));
 }
 
 std::vector<double> phone_boundaries(double start_s, double end_s, const std::vector<std::string>& phones) {

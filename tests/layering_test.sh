@@ -20,7 +20,7 @@ declare -A allowed=(
     [fit]="rig"
     [library]="rig speech"
     [media]="rig render speech"
-    [author]="rig speech fit library render media"
+    [author]="rig speech capture fit library render media"
     [produce]="rig speech library render media"
 )
 # the folders every include names, and the modules they belong to

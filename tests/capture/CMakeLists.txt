@@ -10,7 +10,8 @@ add_executable(capture_test
   errors_test.cpp
   painted_test.cpp
   refine_test.cpp
-  predictor_test.cpp)
+  predictor_test.cpp
+  model_cache_test.cpp)
 target_link_libraries(capture_test PRIVATE oris::capture oris::trackio oris::rig oris::render ${OpenCV_LIBS}
                       nlohmann_json::nlohmann_json dlib::dlib GTest::gtest_main oris_warnings)
 get_target_property(_dlib_inc dlib::dlib INTERFACE_INCLUDE_DIRECTORIES)

@@ -82,7 +82,7 @@ target_link_libraries(oris_render PRIVATE PNG::PNG)
 
 # ---- the modules above the vocabulary, bottom up (README "Layout"): speech beside rig; capture,
 # fit, library, media above them; author and produce on top; the oris program last.
-foreach(module speech capture fit library media author produce cli)
+foreach(module speech capture fit library media gltf author produce cli)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

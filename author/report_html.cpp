@@ -95,22 +95,6 @@ void contractions_line(std::ostringstream& h, const Activations& a) {
 
 }  // namespace
 
-std::string base64(std::span<const std::uint8_t> in) {
-    static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    out.reserve((in.size() + 2) / 3 * 4);
-    for (std::size_t i = 0; i < in.size(); i += 3) {
-        const unsigned v = (unsigned(in[i]) << 16) |
-                           (i + 1 < in.size() ? unsigned(in[i + 1]) << 8 : 0u) |
-                           (i + 2 < in.size() ? unsigned(in[i + 2]) : 0u);
-        out += k[(v >> 18) & 63];
-        out += k[(v >> 12) & 63];
-        out += i + 1 < in.size() ? k[(v >> 6) & 63] : '=';
-        out += i + 2 < in.size() ? k[v & 63] : '=';
-    }
-    return out;
-}
-
 std::string validation_report_html(const Validation& v,
                                    const std::string& library_name,
                                    const rig::RiggedFace& face,

@@ -9,6 +9,7 @@
 
 #include "author/validate.h"
 #include "rig/rig_io.h"
+#include "rig/vocab/base64.h"
 
 namespace oris::author {
 
@@ -21,7 +22,7 @@ std::string validation_report_html(const Validation& validation,
                                    int width,
                                    int height);
 
-//! Standard base64 (RFC 4648, with '=' padding).
-std::string base64(std::span<const std::uint8_t> bytes);
+//! Standard base64 (RFC 4648, with '=' padding): the vocabulary's (rig/vocab/base64.h).
+using oris::base64;
 
 }  // namespace oris::author

@@ -10,10 +10,11 @@ add_executable(oris
   cmd_fit.cpp
   cmd_library.cpp
   cmd_animate.cpp
-  cmd_speech.cpp)
+  cmd_speech.cpp
+  cmd_export.cpp)
 target_link_libraries(oris PRIVATE
   oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media oris::author
-  oris::produce
+  oris::produce oris::gltf
   oris::trackio CLI11::CLI11 nlohmann_json::nlohmann_json oris_warnings)
 target_compile_options(oris PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 target_compile_definitions(oris PRIVATE ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -6,10 +6,12 @@
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "library/animate.h"
+#include "library/morph_targets.h"
 #include "library/viseme_library.h"
 #include "produce/animate_to_video.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/text.h"
 #include "speech/transcript.h"
 
 namespace oris::cli {
@@ -20,7 +22,7 @@ void add_animate_command(CLI::App& app, Report& report) {
     struct Opts {
         std::string library, rig, transcript, format, phone_set, audio, emotion, emotion_track, out,
             curves, meshes, plot, mode = "interpolate", interpolation = "cubic", view = "front",
-                                  dictionary;
+                                  dictionary, names = "dectalk", curves_format = "oris";
         double fps = 30, speech_weight = 1.0;
         int width = 640, height = 480;
         bool words = false;
@@ -68,7 +70,12 @@ void add_animate_command(CLI::App& app, Report& report) {
         ->capture_default_str();
     cmd->add_option("--interpolation", o->interpolation, "interpolate mode: linear or cubic")
         ->capture_default_str();
-    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264)");
+    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264), or a glTF binary (.glb, the audio beside as .wav)");
+    cmd->add_option("--curves-format", o->curves_format,
+                    "--curves layout: oris (contractions, lips), oculus (15 viseme weights), rhubarb (mouth cues .json/.tsv)")
+        ->capture_default_str();
+    cmd->add_option("--names", o->names, "-o .glb: named targets besides the muscles: dectalk, oculus, all")
+        ->capture_default_str();
     cmd->add_option("--curves", o->curves, "CSV of per-frame contractions and lip dimensions");
     cmd->add_option("--meshes", o->meshes, "folder for one OBJ per frame");
     cmd->add_option("--plot", o->plot, "PNG of width and openness over time with the phonemes");
@@ -106,15 +113,23 @@ void add_animate_command(CLI::App& app, Report& report) {
             : !o->emotion.empty()     ? library::parse_emotion(o->emotion)
                                       : library::EmotionTrack{};
 
+        const auto curves_format = produce::parse_curves_format(o->curves_format);  // checked early
+        if (curves_format == produce::CurvesFormat::Arkit)
+            throw InvalidInput("--curves-format arkit: not available yet (needs the ARKit shapes)");
         const auto lib = library::read_library(o->library);
         const auto face = rig::load_rigged_face(o->rig);
         const auto timeline = speech::read_transcript(o->transcript, to);
         produce::AnimateOutputs out;
-        if (!o->out.empty()) {
+        if (lower_extension(o->out) == ".glb") {
+            out.glb = o->out;
+            out.glb_targets = library::named_entries(library::parse_name_set(o->names), lib, face.rig);
+            if (!o->audio.empty()) out.audio = produce::AudioTrack{o->audio, {}, 0};
+        } else if (!o->out.empty()) {
             out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}};
             if (!o->audio.empty()) out.video->audio = produce::AudioTrack{o->audio, {}, 0};
         }
         out.curves = o->curves;
+        out.curves_format = produce::parse_curves_format(o->curves_format);
         out.curve_columns = produce::CurveColumns::ContractionsAndLipDimensions;
         out.meshes = o->meshes;
         out.plot = o->plot;

@@ -11,12 +11,14 @@
 #include "cli/registry.h"
 #include "speech/synth.h"
 #include "library/animate.h"
+#include "library/morph_targets.h"
 #include "produce/animate_to_video.h"
 #include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/text.h"
 
 namespace oris::cli {
 namespace {
@@ -24,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct AnimateArgs {
-    std::string library, rig, emotion, view = "front", curves;
+    std::string library, rig, emotion, view = "front", curves, names = "dectalk", curves_format = "oris";
     double fps = 30;
     int width = 640, height = 480;
 };
@@ -48,6 +50,11 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
     cmd->add_option("--curves",
                     a.curves,
                     "CSV of the animation's per-frame lip dimensions (time_s, <dimension>_mm)");
+    cmd->add_option("--curves-format", a.curves_format,
+                    "--curves layout: oris (lip dimensions), oculus (15 viseme weights), rhubarb (mouth cues .json/.tsv)")
+        ->capture_default_str();
+    cmd->add_option("--names", a.names, "-o .glb: named targets besides the muscles: dectalk, oculus, all")
+        ->capture_default_str();
 }
 
 // The animation of `say` and `sync`: the MP4 (with `audio`) when `out` is not empty, the
@@ -66,9 +73,17 @@ produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
     library::AnimateOptions ao;
     ao.fps = a.fps;
     produce::AnimateOutputs outputs;
-    if (!out.empty())
+    if (lower_extension(out) == ".glb") {
+        outputs.glb = out;
+        outputs.glb_targets = library::named_entries(library::parse_name_set(a.names), lib, face.rig);
+        outputs.audio = std::move(audio);
+    } else if (!out.empty()) {
         outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio)};
+    }
     outputs.curves = a.curves;
+    outputs.curves_format = produce::parse_curves_format(a.curves_format);
+    if (outputs.curves_format == produce::CurvesFormat::Arkit)
+        throw InvalidInput("--curves-format arkit: not available yet (needs the ARKit shapes)");
     outputs.curve_columns = produce::CurveColumns::LipDimensions;
     return produce::animate_to_video(timeline, lib, face, mood, ao, outputs);
 }
@@ -123,7 +138,7 @@ void add_say_command(CLI::App& app, Report& report) {
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("text", o->text, "the text to say (UTF-8)")->required();
-    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC)");
+    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC), or a glTF binary (.glb, the audio beside as .wav)");
     cmd->add_option("--voice", o->speech.voice, "espeak-ng voice")->capture_default_str();
     cmd->add_option("--rate", o->speech.rate_wpm, "speaking rate, words per minute")
         ->capture_default_str();
@@ -238,7 +253,7 @@ void add_sync_command(CLI::App& app, Report& report) {
     cmd->add_option("audio", o->audio, "speech: WAV, MP3, MP4, ... (anything FFmpeg decodes)")
         ->required();
     cmd->add_option("--text", o->text, "what is said")->required();
-    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC)")->required();
+    cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC), or a glTF binary (.glb, the audio beside as .wav)")->required();
     cmd->add_option("--transcript-out", o->transcript_out, "also write the alignment (.lab/.tsv)");
     cmd->add_option("--dictionary", o->dictionary, "CMU-format pronouncing dictionary")
         ->check(CLI::ExistingFile);

@@ -7,6 +7,7 @@ oris_add_module(library
     lip_checks.cpp
     animate.cpp
     posture.cpp
+    morph_targets.cpp
     check.cpp
   PUBLIC oris::rig oris::speech
   PRIVATE nlohmann_json::nlohmann_json)

@@ -3,7 +3,8 @@
 oris_add_module(produce
   SOURCES
     animate_to_video.cpp
+    curves_formats.cpp
     pose.cpp
     demo.cpp
-  PUBLIC oris::library oris::media oris::speech oris::rig oris::render)
+  PUBLIC oris::library oris::media oris::speech oris::rig oris::render oris::gltf)
 target_compile_options(oris_produce PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

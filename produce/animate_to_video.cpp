@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <memory>
 
+#include <nlohmann/json.hpp>
+
+#include "gltf/glb.h"
 #include "library/starter.h"
 #include "media/face_image.h"
 #include "media/plot.h"
@@ -13,7 +16,9 @@
 #include "rig/measure.h"
 #include "rig/mesh.h"
 #include "rig/vocab/atomic_file.h"
+#include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "speech/audio.h"
 #include "speech/phone_table.h"
 #include "speech/synth.h"
 
@@ -59,7 +64,52 @@ void write_plot(const fs::path& path,
     render::write_png(path, media::plot_lips(times, {w, h}, labels, title));
 }
 
+// The animation as a .glb (AnimateOutputs::glb) and its audio beside it.
+void write_speech_glb(const AnimateOutputs& outputs,
+                      const rig::RiggedFace& face,
+                      const std::vector<library::AnimationFrame>& frames,
+                      double fps,
+                      std::vector<std::string>& written) {
+    gltf::GlbRequest request;
+    request.targets = outputs.glb_targets;
+    const std::size_t named = request.targets.size();
+    for (auto& e : library::muscle_entries(face.rig)) request.targets.push_back(std::move(e));
+    request.jaw_joint = true;
+    gltf::Animation anim;
+    anim.fps = fps;
+    const rig::Deformer clamp(face.rig, face.mesh);
+    for (const auto& f : frames) {
+        const Activations c = clamp.clamped(f.contractions);
+        std::vector<double> w(request.targets.size(), 0.0);
+        // the jaw's morph target stays at 0: the joint turns it (a rotation is no linear blend)
+        for (int id = 1; id < kActuatorCount; ++id) {
+            const double hi = face.rig.clamp(id)[1];
+            w[named + static_cast<std::size_t>(id)] = hi > 0 ? c[id] / hi : 0.0;
+        }
+        anim.weights.push_back(std::move(w));
+        anim.jaw.push_back(c[kJawId]);
+    }
+    request.animation = anim;
+    const fs::path wav = glb_audio_path(outputs.glb);
+    if (outputs.audio) {
+        if (outputs.audio->file.empty()) {
+            speech::write_wav(wav, outputs.audio->samples, outputs.audio->sample_rate);
+        } else {
+            const auto pcm = speech::decode_audio(outputs.audio->file, {0, 1, 0, speech::SampleFormat::Int16});
+            speech::write_wav(wav, pcm.int16, pcm.sample_rate);
+        }
+    }
+    nlohmann::ordered_json extras = {{"fps", fps}, {"frames", frames.size()}};
+    if (outputs.audio) extras["audio"] = wav.filename().string();
+    request.asset_extras_json = extras.dump();
+    gltf::write_glb(outputs.glb, face, request);
+    written.push_back(outputs.glb.string());
+    if (outputs.audio) written.push_back(wav.string());
+}
+
 }  // namespace
+
+fs::path glb_audio_path(const fs::path& glb) { return fs::path(glb).replace_extension(".wav"); }
 
 void write_curves(const fs::path& path,
                   const std::vector<library::AnimationFrame>& frames,
@@ -143,13 +193,27 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
     }
     if (!outputs.meshes.empty()) report.written.push_back(outputs.meshes.string());
     if (!outputs.curves.empty()) {
-        write_curves(outputs.curves, frames, report.lips, outputs.curve_columns);
+        std::vector<double> times;
+        for (const auto& f : frames) times.push_back(f.time_s);
+        switch (outputs.curves_format) {
+            case CurvesFormat::Oris: write_curves(outputs.curves, frames, report.lips, outputs.curve_columns); break;
+            case CurvesFormat::Oculus:
+                write_oculus_curves(outputs.curves, times, oculus_weights(timeline, lib, times));
+                break;
+            case CurvesFormat::Arkit:
+                if (outputs.arkit_shapes.empty())
+                    throw InvalidInput("--curves-format arkit: no ARKit shapes to fit the frames to");
+                write_arkit_curves(outputs.curves, frames, outputs.arkit_shapes, options.fps);
+                break;
+            case CurvesFormat::Rhubarb: write_rhubarb_cues(outputs.curves, timeline); break;
+        }
         report.written.push_back(outputs.curves.string());
     }
     if (!outputs.plot.empty()) {
         write_plot(outputs.plot, outputs.plot_title, timeline, frames, report.lips);
         report.written.push_back(outputs.plot.string());
     }
+    if (!outputs.glb.empty()) write_speech_glb(outputs, face, frames, options.fps, report.written);
     const double worst = worst_bilabial_openness(timeline, report.lips, options.fps);
     if (std::isfinite(worst)) report.max_bilabial_openness_mm = worst;
     return report;

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "library/animate.h"
+#include "library/morph_targets.h"
+#include "produce/curves_formats.h"
 #include "library/viseme_library.h"
 #include "render/render.h"
 #include "rig/rig_io.h"
@@ -42,17 +44,27 @@ enum class CurveColumns { LipDimensions, ContractionsAndLipDimensions };
 struct AnimateOutputs {
     std::optional<VideoRequest> video;
     std::filesystem::path curves;
-    CurveColumns curve_columns = CurveColumns::ContractionsAndLipDimensions;
+    CurveColumns curve_columns = CurveColumns::ContractionsAndLipDimensions;  //!< format oris
+    CurvesFormat curves_format = CurvesFormat::Oris;  //!< produce/curves_formats.h
+    std::vector<library::MorphEntry> arkit_shapes;    //!< format arkit: the shapes fitted to
+
     std::filesystem::path meshes;  //!< folder: frame_00000.obj, frame_00001.obj, ...
     std::filesystem::path plot;    //!< PNG of width and openness over time with the phonemes
     std::string plot_title;
+    //! glTF binary: the face with `glb_targets` (at weight 0), one target per muscle and the jaw
+    //! joint, and one animation driving the muscle weights (contraction / clamp maximum) and the
+    //! jaw joint's rotation at every frame; `audio` is written beside it as <name>.wav and named
+    //! in asset.extras.audio.
+    std::filesystem::path glb;
+    std::vector<library::MorphEntry> glb_targets;
+    std::optional<AudioTrack> audio;
 };
 
 struct AnimateReport {
     std::size_t frames = 0;
     //! Per-frame lip dimensions of the posed face (mm).
     std::vector<LipDimensions> lips;
-    //! The files and folders written, in the order video, meshes, curves, plot.
+    //! The files and folders written, in the order video, meshes, curves, plot, glb, its audio.
     std::vector<std::string> written;
     //! The largest lip openness at the middle of a /p b m/ phone (none when the timeline has
     //! none, or its openness is not measured).
@@ -69,6 +81,9 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
                                const library::EmotionTrack& mood,
                                library::AnimateOptions options,
                                const AnimateOutputs& outputs);
+
+//! The .wav written beside a .glb animation: `speech.glb` -> `speech.wav`.
+std::filesystem::path glb_audio_path(const std::filesystem::path& glb);
 
 //! Writes the curves CSV of `frames` with their lip dimensions `lips` (one per frame), atomically.
 void write_curves(const std::filesystem::path& path,

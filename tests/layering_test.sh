@@ -21,11 +21,12 @@ declare -A allowed=(
     [library]="rig speech"
     [media]="rig render speech"
     [author]="rig speech fit library render media"
-    [produce]="rig speech library render media"
+    [gltf]="rig speech library render media"
+    [produce]="rig speech library render media gltf"
 )
 # the folders every include names, and the modules they belong to
-modules="rig/vocab rig speech render capture fit library media author produce cli"
-for m in rig/vocab rig speech render capture fit library media author produce; do
+modules="rig/vocab rig speech render capture fit library media gltf author produce cli"
+for m in rig/vocab rig speech render capture fit library media gltf author produce; do
     files=$(sources "$m")
     [ -z "$files" ] && continue
     [ "$m" = rig ] && files=$(printf '%s\n' $files | grep -v '^rig/vocab/')
@@ -55,7 +56,7 @@ check() {  # check DESCRIPTION PATTERN FILES...
     hits=$(grep -nE "$pat" "$@" /dev/null 2>/dev/null)
     [ -n "$hits" ] && say "$what" "$hits"
 }
-all_but() { for m in rig speech render capture fit library media author produce cli; do [ "$m" = "$1" ] || sources "$m"; done; }
+all_but() { for m in rig speech render capture fit library media gltf author produce cli; do [ "$m" = "$1" ] || sources "$m"; done; }
 check "rig/vocab is header-only over std, GLM (and nlohmann-json in json_io.h)" \
       '#include *[<"](OpenMesh|opencv2|dlib|ceres|CLI/)' $(sources rig/vocab)
 check "only rig/vocab/json_io.h of the vocabulary sees nlohmann-json" \
@@ -78,7 +79,7 @@ check "render has no mesh code of rig" '#include *"rig/[a-z_]+\.h"' $(sources re
 check "capture does not link pocketsphinx or espeak-ng (speech does)" '(pocketsphinx|POCKETSPHINX|espeak|ESPEAK)' \
       capture/CMakeLists.txt
 check "no module's build adds sources of cli/ (cli/CMakeLists.txt owns them)" 'cli/[a-z_]+\.cpp' \
-      $(for m in rig speech render capture fit library media author produce; do [ -f $m/CMakeLists.txt ] && echo $m/CMakeLists.txt; done) CMakeLists.txt
+      $(for m in rig speech render capture fit library media gltf author produce; do [ -f $m/CMakeLists.txt ] && echo $m/CMakeLists.txt; done) CMakeLists.txt
 check "fit and library do not link each other" 'oris::library|oris_library' fit/CMakeLists.txt
 check "fit and library do not link each other" 'oris::fit|oris_fit' library/CMakeLists.txt
 

@@ -1,0 +1,12 @@
+# oris::gltf: the .glb read back with tinygltf (Debian's libtinygltf-dev, .ci/packages/gltf.txt).
+find_package(TinyGLTF REQUIRED)
+get_target_property(_tinygltf_inc TinyGLTF::TinyGLTF INTERFACE_INCLUDE_DIRECTORIES)
+if(_tinygltf_inc)
+  set_target_properties(TinyGLTF::TinyGLTF PROPERTIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES "${_tinygltf_inc}")
+endif()
+add_executable(gltf_test glb_test.cpp)
+target_link_libraries(gltf_test PRIVATE oris::gltf TinyGLTF::TinyGLTF GTest::gtest_main oris_warnings)
+target_compile_definitions(gltf_test PRIVATE ${ORIS_TEST_DEFS})
+target_include_directories(gltf_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_options(gltf_test PRIVATE -Wno-maybe-uninitialized)
+gtest_discover_tests(gltf_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS gltf)

@@ -1,0 +1,219 @@
+// glTF export read back with tinygltf: every morph target at weight 1 equals `oris pose` of its
+// entry (library::posture on the rig's Deformer) within 1e-4 mm, on both bundled faces; names,
+// vertex order, normals, regions, sparse targets, the jaw joint, and an animation's samplers.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "gltf/glb.h"
+#include "library/morph_targets.h"
+#include "library/posture.h"
+#include "library/viseme_library.h"
+#include "gltf_support.h"
+#include "rig/deform.h"
+#include "rig/rig_io.h"
+#include "rig/vocab/errors.h"
+#include "support/run_oris.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace oris;
+
+//! The round-trip tolerance: target at weight 1 against the posed mesh.
+constexpr double kRoundTripTolMm = 1e-4;
+//! Unit normals in float.
+constexpr double kUnitTol = 1e-5;
+
+fs::path work() {
+    static const fs::path p = test::scratch_dir("oris_glb_test");
+    return p;
+}
+
+struct Face {
+    std::string name;
+    rig::RiggedFace face;
+    library::VisemeLibrary lib;
+};
+
+const std::vector<Face>& faces() {
+    static const std::vector<Face> f = [] {
+        std::vector<Face> out;
+        for (const char* name : {"makehuman", "mediapipe"}) {
+            const fs::path dir = fs::path(ORIS_SAMPLES_DIR) / name;
+            out.push_back({name, rig::load_rigged_face(dir / "rig.json"), library::read_library(dir / "starter_library.json")});
+        }
+        return out;
+    }();
+    return f;
+}
+
+gltf::GlbRequest all_targets(const Face& f, bool muscles) {
+    gltf::GlbRequest r;
+    r.targets = library::named_entries(library::NameSet::All, f.lib, f.face.rig);
+    if (muscles) {
+        for (auto& e : library::muscle_entries(f.face.rig)) r.targets.push_back(e);
+        r.jaw_joint = true;
+    }
+    return r;
+}
+
+TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
+    for (const auto& f : faces()) {
+        SCOPED_TRACE(f.name);
+        const auto request = all_targets(f, true);
+        const fs::path out = work() / (f.name + "_all.glb");
+        const auto report = gltf::write_glb(out, f.face, request);
+        const auto model = test::load_glb(out.string());
+        ASSERT_EQ(model.meshes.size(), 1u);
+        const auto names = test::target_names(model);
+        ASSERT_EQ(names.size(), request.targets.size());
+        ASSERT_EQ(names.size(), 56u + 6u + 15u + 26u);
+        EXPECT_EQ(names.front(), "_");
+        EXPECT_EQ(names[56], "sadness");
+        EXPECT_EQ(names[62], "viseme_sil");
+        EXPECT_EQ(names[76], "viseme_U");
+        EXPECT_EQ(names.back(), "mentalis_r");
+        EXPECT_GT(report.sparse_targets, 0u);
+
+        const auto& prim = model.meshes[0].primitives.at(0);
+        const auto rest = test::read_floats(model, prim.attributes.at("POSITION"));
+        const auto normals = test::read_floats(model, prim.attributes.at("NORMAL"));
+        const std::size_t n = f.face.mesh.positions.size();
+        ASSERT_EQ(rest.size(), 3 * n);
+        // vertex order kept, metres
+        for (std::size_t v = 0; v < n; ++v) {
+            for (int k = 0; k < 3; ++k)
+                ASSERT_NEAR(1000.0 * rest[3 * v + k], f.face.mesh.positions[v][k], kRoundTripTolMm) << "vertex " << v;
+            const double len = std::hypot(normals[3 * v], normals[3 * v + 1], normals[3 * v + 2]);
+            ASSERT_NEAR(len, 1.0, kUnitTol);
+        }
+        // every primitive shares the attributes and carries every target
+        for (const auto& p : model.meshes[0].primitives) {
+            EXPECT_EQ(p.attributes.at("POSITION"), prim.attributes.at("POSITION"));
+            EXPECT_EQ(p.targets.size(), names.size());
+        }
+        EXPECT_GE(model.meshes[0].primitives.size(), 2u);  // skin and lip at least
+        const rig::Deformer deformer(f.face.rig, f.face.mesh);
+        double worst = 0;
+        for (std::size_t t = 0; t < names.size(); ++t) {
+            const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
+            const auto posed = deformer.pose(request.targets[t].contractions);
+            for (std::size_t v = 0; v < n; ++v)
+                for (int k = 0; k < 3; ++k) {
+                    const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
+                    worst = std::max(worst, std::abs(mm - posed[v][k]));
+                }
+        }
+        EXPECT_LT(worst, kRoundTripTolMm);
+        RecordProperty(f.name + "_worst_mm", std::to_string(worst));
+    }
+}
+
+TEST(GlbTest, DectalkEntriesAreWhatOrisPosePoses) {
+    // `oris pose --library L --viseme CODE` and `--emotion NAME` pose library::posture
+    for (const auto& f : faces()) {
+        const auto entries = library::dectalk_entries(f.lib, f.face.rig);
+        ASSERT_EQ(entries.size(), 62u);
+        for (int code = 0; code < library::kVisemeCount; ++code) {
+            EXPECT_EQ(entries[static_cast<std::size_t>(code)].name, library::kVisemeCodes[static_cast<std::size_t>(code)]);
+            const auto a = library::posture(f.lib, f.face.rig, code, {}, 1.0);
+            for (int i = 0; i < kActuatorCount; ++i) EXPECT_EQ(entries[static_cast<std::size_t>(code)].contractions[i], a[i]);
+        }
+        const auto mood = library::parse_emotion("happiness");
+        const auto a = library::posture(f.lib, f.face.rig, 0, mood, 1.0);
+        for (int i = 0; i < kActuatorCount; ++i) EXPECT_EQ(entries[56 + 4].contractions[i], a[i]);
+    }
+}
+
+TEST(GlbTest, OculusVisemesAreTheirClassMeans) {
+    const auto& f = faces().front();
+    const auto entries = library::oculus_entries(f.lib, f.face.rig);
+    ASSERT_EQ(entries.size(), 15u);
+    // viseme_PP: p b m
+    const auto& pp = entries[1];
+    EXPECT_EQ(pp.name, "viseme_PP");
+    for (int i = 0; i < kActuatorCount; ++i) {
+        double mean = 0;
+        for (const char* c : {"p", "b", "m"}) mean += f.lib.visemes[static_cast<std::size_t>(library::viseme_index(c))].contractions[i];
+        const auto r = f.face.rig.clamp(i);
+        EXPECT_NEAR(pp.contractions[i], std::clamp(mean / 3, r[0], r[1]), 1e-12);
+    }
+}
+
+std::vector<unsigned char> read_joints(const tinygltf::Model& m) {
+    const auto& a = m.accessors.at(static_cast<std::size_t>(m.meshes[0].primitives[0].attributes.at("JOINTS_0")));
+    const unsigned char* d = test::view_data(m, a.bufferView, a.byteOffset);
+    return {d, d + 4 * a.count};
+}
+
+TEST(GlbTest, JawJointSkinsTheJawWeights) {
+    const auto& f = faces().front();
+    const fs::path out = work() / "jaw.glb";
+    gltf::GlbRequest request;
+    request.targets = library::muscle_entries(f.face.rig);
+    request.jaw_joint = true;
+    gltf::write_glb(out, f.face, request);
+    const auto model = test::load_glb(out.string());
+    ASSERT_EQ(model.skins.size(), 1u);
+    ASSERT_EQ(model.skins[0].joints.size(), 2u);
+    const auto& jaw = model.nodes.at(static_cast<std::size_t>(model.skins[0].joints[1]));
+    EXPECT_EQ(jaw.name, "jaw");
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(jaw.translation.at(static_cast<std::size_t>(k)) * 1000, f.face.rig.jaw.pivot[k], 1e-9);
+    const auto w = test::read_floats(model, model.meshes[0].primitives[0].attributes.at("WEIGHTS_0"));
+    const auto j = read_joints(model);
+    // the weight of joint 1 (the jaw) at vertex v
+    auto jaw_weight = [&](std::size_t v) {
+        double sum = 0;
+        for (std::size_t c = 0; c < 4; ++c)
+            if (j[4 * v + c] == 1) sum += w[4 * v + c];
+        return sum;
+    };
+    const auto& rig = f.face.rig;
+    for (std::size_t k = 0; k < rig.jaw.weight_vertices.size(); ++k) {
+        const auto v = static_cast<std::size_t>(rig.jaw.weight_vertices[k]);
+        EXPECT_NEAR(jaw_weight(v), std::clamp(rig.jaw.weight_values[k], 0.0, 1.0), 1e-6);
+        EXPECT_NEAR(w[4 * v] + w[4 * v + 1], 1.0, 1e-6);
+    }
+}
+
+TEST(GlbTest, AnimationSamplersHaveOneKeyPerFrame) {
+    const auto& f = faces().front();
+    gltf::GlbRequest request;
+    request.targets = library::muscle_entries(f.face.rig);
+    request.jaw_joint = true;
+    gltf::Animation anim;
+    anim.fps = 25;
+    const std::size_t frames = 37;
+    for (std::size_t i = 0; i < frames; ++i) {
+        anim.weights.push_back(std::vector<double>(request.targets.size(), static_cast<double>(i) / frames));
+        anim.jaw.push_back(0.5 * static_cast<double>(i) / frames);
+    }
+    request.animation = anim;
+    const fs::path out = work() / "anim.glb";
+    gltf::write_glb(out, f.face, request);
+    const auto model = test::load_glb(out.string());
+    ASSERT_EQ(model.animations.size(), 1u);
+    const auto& a = model.animations[0];
+    ASSERT_EQ(a.channels.size(), 2u);
+    for (const auto& s : a.samplers) {
+        const auto times = test::read_floats(model, s.input);
+        ASSERT_EQ(times.size(), frames);
+        for (std::size_t i = 0; i < frames; ++i) EXPECT_NEAR(times[i], static_cast<double>(i) / anim.fps, 1e-6);
+    }
+    const auto weights = test::read_floats(model, a.samplers[0].output);
+    EXPECT_EQ(weights.size(), frames * request.targets.size());
+    EXPECT_NEAR(weights[5 * request.targets.size() + 3], 5.0 / frames, 1e-6);
+    const auto rot = test::read_floats(model, a.samplers[1].output);
+    ASSERT_EQ(rot.size(), 4 * frames);
+    const double half = 0.5 * 36.0 / frames * f.face.rig.jaw.max_angle_deg * M_PI / 180 / 2;
+    EXPECT_NEAR(rot[4 * 36 + 3], std::cos(half), 1e-6);
+
+    gltf::GlbRequest bad = request;
+    bad.animation->weights[3].pop_back();
+    EXPECT_THROW(gltf::write_glb(work() / "bad.glb", f.face, bad), InvalidInput);
+}
+
+}  // namespace

@@ -5,6 +5,7 @@ oris_add_module(author
   SOURCES
     build.cpp
     corpus_build.cpp
+    eval_corpus.cpp
     refit.cpp
     validate.cpp
     report_html.cpp

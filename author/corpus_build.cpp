@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "capture/mouth_crops.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
@@ -216,6 +217,45 @@ std::vector<library::CoverageRow> coverage_table(const BuildReport& report, cons
         rows.push_back(std::move(row));
     }
     return rows;
+}
+
+std::map<std::string, EntryFrames> video_key_frames(const CorpusBuild& build, int per_entry, int size) {
+    std::map<std::string, const ClipResult*> by_clip;
+    for (const auto& c : build.clips)
+        if (c.track) by_clip[c.record.clip] = &c;
+    std::map<std::string, const fit::VisemeTarget*> by_label;
+    for (const auto& t : build.pooled.targets) by_label[t.label] = &t;
+    // code -> chosen observations; clip -> frames wanted
+    std::map<std::string, std::vector<fit::TargetObservation>> chosen;
+    std::map<std::string, std::vector<int>> wanted;
+    for (const auto& f : build.report.fitted) {
+        const auto it = by_label.find(f.label);
+        if (it == by_label.end()) continue;
+        const auto& obs = it->second->observations;
+        const std::size_t n = std::min<std::size_t>(obs.size(), static_cast<std::size_t>(std::max(per_entry, 0)));
+        for (std::size_t k = 0; k < n; ++k) {
+            const auto& o = obs[k * obs.size() / n];
+            chosen[f.code].push_back(o);
+            wanted[o.clip].push_back(o.frame);
+        }
+    }
+    std::map<std::string, std::map<int, capture::RgbImage>> crops;
+    for (const auto& [clip, frames] : wanted) {
+        const auto c = by_clip.find(clip);
+        if (c == by_clip.end()) continue;
+        crops[clip] = capture::mouth_crops(c->second->spec.video, *c->second->track, frames, size);
+    }
+    std::map<std::string, EntryFrames> out;
+    for (const auto& [code, obs] : chosen)
+        for (const auto& o : obs) {
+            const auto c = crops.find(o.clip);
+            if (c == crops.end()) continue;
+            const auto img = c->second.find(o.frame);
+            if (img == c->second.end()) continue;
+            out[code].images.push_back({img->second.width, img->second.height, img->second.rgb});
+            out[code].captions.push_back(std::filesystem::path(o.clip).filename().string() + "@" + std::to_string(o.frame));
+        }
+    return out;
 }
 
 CorpusBuild build_from_clips(const rig::RiggedFace& face,

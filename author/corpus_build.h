@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "author/build.h"
+#include "author/report_html.h"
 #include "capture/capture.h"
 #include "capture/key_postures.h"
 #include "fit/viseme_pool.h"
@@ -95,6 +96,11 @@ struct CorpusBuild {
 CorpusBuild build_from_clips(const rig::RiggedFace& face,
                              const std::vector<ClipSpec>& clips,
                              const CorpusOptions& options);
+
+//! Per observed viseme, up to `per_entry` of the video key frames it was pooled from (spread over
+//! its observations), as mouth crops of `size` pixels, captioned "clip@frame": for the
+//! validation report (validation_report_html).
+std::map<std::string, EntryFrames> video_key_frames(const CorpusBuild& build, int per_entry, int size);
 
 //! The coverage table of a built library (also kept in its build record).
 std::vector<library::CoverageRow> coverage_table(const BuildReport& report, const fit::VisemeTargets& pooled);

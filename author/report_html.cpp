@@ -116,6 +116,15 @@ std::string validation_report_html(const Validation& v,
                                    const rig::RiggedFace& face,
                                    int width,
                                    int height) {
+    return validation_report_html(v, library_name, face, width, height, {});
+}
+
+std::string validation_report_html(const Validation& v,
+                                   const std::string& library_name,
+                                   const rig::RiggedFace& face,
+                                   int width,
+                                   int height,
+                                   const std::map<std::string, EntryFrames>& frames) {
     render::Renderer renderer(width, height);
     const rig::Deformer deformer(face.rig, face.mesh);
     std::ostringstream h;
@@ -145,6 +154,14 @@ std::string validation_report_html(const Validation& v,
           << "\"> <img alt=\"profile\" src=\""
           << png_data_uri(media::render_face(renderer, face, posed, render::View::Profile, false))
           << "\">";
+        if (const auto it = frames.find(r.name); it != frames.end() && !it->second.images.empty()) {
+            h << "<p style=\"font-size:12px;margin:.3em 0\">video key frames it was pooled from:</p>";
+            for (std::size_t i = 0; i < it->second.images.size(); ++i) {
+                const std::string cap = i < it->second.captions.size() ? it->second.captions[i] : "";
+                h << "<img alt=\"" << html_escape(cap) << "\" title=\"" << html_escape(cap) << "\" src=\""
+                  << png_data_uri(it->second.images[i]) << "\"> ";
+            }
+        }
         h << "</div><div>";
         if (r.checked)
             dimension_table(h, r, v.tolerance_mm);

@@ -4,10 +4,13 @@
 //! its front and profile renders (PNG data URIs), its dimension table and its contractions.
 
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "author/validate.h"
+#include "render/render.h"
 #include "rig/rig_io.h"
 
 namespace oris::author {
@@ -20,6 +23,20 @@ std::string validation_report_html(const Validation& validation,
                                    const rig::RiggedFace& face,
                                    int width,
                                    int height);
+
+//! Video frames shown beside an entry's renders (the mouth crops it was pooled from).
+struct EntryFrames {
+    std::vector<render::Image> images;
+    std::vector<std::string> captions;  //!< one per image ("clip@frame")
+};
+
+//! The same page with, for the entries named in `frames`, their video frames beside the renders.
+std::string validation_report_html(const Validation& validation,
+                                   const std::string& library_name,
+                                   const rig::RiggedFace& face,
+                                   int width,
+                                   int height,
+                                   const std::map<std::string, EntryFrames>& frames);
 
 //! Standard base64 (RFC 4648, with '=' padding).
 std::string base64(std::span<const std::uint8_t> bytes);

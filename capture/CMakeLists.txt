@@ -10,6 +10,7 @@ oris_add_module(capture
     lip_geometry.cpp
     one_euro.cpp
     key_postures.cpp
+    mouth_crops.cpp
     detail/face_tracker.cpp
     detail/landmark_predictor.cpp
     detail/landmark_kernel.cpp

@@ -9,6 +9,7 @@ add_executable(oris
   cmd_capture.cpp
   cmd_fit.cpp
   cmd_build.cpp
+  cmd_eval_corpus.cpp
   cmd_library.cpp
   cmd_animate.cpp
   cmd_speech.cpp)

@@ -2,10 +2,14 @@
 // fit are oris::author's and oris::fit's; this file parses the options and prints the reports).
 
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "author/corpus_build.h"
+#include "author/report_html.h"
+#include "author/validate.h"
+#include "rig/vocab/atomic_file.h"
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "fit/viseme_pool.h"
@@ -19,6 +23,9 @@ namespace {
 
 using nlohmann::ordered_json;
 
+// The report's renders and mouth crops, pixels.
+constexpr int kRenderWidth = 320, kRenderHeight = 240, kKeyFrameSize = 120;
+
 std::string pad(std::string s, std::size_t n) {
     if (s.size() < n) s.append(n - s.size(), ' ');
     return s;
@@ -30,10 +37,12 @@ ordered_json stage_json(const author::StageTimes& t) {
 }
 
 struct BuildOpts {
-    std::string rig, manifest, out, transcript, text, talker, starter, targets, model = capture::kDefaultModelPath;
+    std::string rig, manifest, out, transcript, text, talker, starter, targets, html, model = capture::kDefaultModelPath;
     std::vector<std::string> clips;
     int jobs = 1;
     double tolerance_mm = 0.5;
+    double report_tolerance_mm = 1.0;
+    int key_frames = 6;
     bool no_fill = false, no_recognise = false;
 };
 
@@ -66,6 +75,13 @@ void build_command(const BuildOpts& o, Report& report) {
     const auto built = author::build_from_clips(face, clips, opt);
     library::write_library(o.out, built.report.library);
     if (!o.targets.empty()) fit::write_viseme_targets(o.targets, built.pooled);
+    std::optional<author::Validation> validation;
+    if (!o.html.empty()) {
+        validation = author::validate_library(built.report.library, face, o.report_tolerance_mm);
+        const auto frames = author::video_key_frames(built, o.key_frames, kKeyFrameSize);
+        const std::string page = author::validation_report_html(*validation, o.out, face, kRenderWidth, kRenderHeight, frames);
+        write_file_atomically(o.html, [&](std::ostream& out) { out << page; });
+    }
 
     const auto& rec = *built.report.library.build;
     int used = 0;
@@ -111,6 +127,10 @@ void build_command(const BuildOpts& o, Report& report) {
                            fixed(t.timings_s, 2) + ", key postures " + fixed(t.key_postures_s, 3) + ", pool " +
                            fixed(t.pool_s, 3) + ", fit " + fixed(t.fit_s, 2) + "; wall " + fixed(t.total_s, 2));
     if (!o.targets.empty()) report.lines.push_back("wrote " + o.targets + " (pooled targets)");
+    if (validation)
+        report.lines.push_back("wrote " + o.html + ": validation within " + fixed(o.report_tolerance_mm, 2) + " mm, " +
+                               std::to_string(validation->passed) + " of " + std::to_string(validation->checked) +
+                               " pass, with the video key frames of each observed viseme");
     for (const auto& n : built.report.notes) report.lines.push_back("  note: " + n);
     report.summary = {{"command", "build"},
                       {"rig", face.rig.id},
@@ -126,6 +146,9 @@ void build_command(const BuildOpts& o, Report& report) {
                       {"stages", stage_json(t)},
                       {"jobs", opt.jobs}};
     if (!o.targets.empty()) report.summary["targets"] = o.targets;
+    if (validation)
+        report.summary["report"] = {{"path", o.html}, {"tolerance_mm", o.report_tolerance_mm},
+                                    {"checked", validation->checked}, {"passed", validation->passed}};
 }
 
 void add_build_command(CLI::App& app, Report& report) {
@@ -152,6 +175,13 @@ void add_build_command(CLI::App& app, Report& report) {
     cmd->add_option("--targets", o->targets, "also write the pooled targets (JSON, as oris pool)");
     cmd->add_option("--tolerance-mm", o->tolerance_mm, "a residual beyond this is reported out of reach")
         ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+    cmd->add_option("--report", o->html,
+                    "also validate and write the HTML report: renders beside the video mouth crops each viseme was "
+                    "pooled from");
+    cmd->add_option("--report-tolerance-mm", o->report_tolerance_mm, "the report's validation tolerance")
+        ->capture_default_str()->check(CLI::Range(0.0, 1000.0));
+    cmd->add_option("--key-frames", o->key_frames, "video key frames shown per viseme in the report")
+        ->capture_default_str()->check(CLI::Range(0, 100));
     cmd->add_option("--model", o->model, "dlib 68-point landmark model")->capture_default_str();
     cmd->callback([o, &report] { build_command(*o, report); });
 }

@@ -26,7 +26,7 @@ std::vector<fs::path> cache_files(const fs::path& dir) {
     std::vector<fs::path> out;
     if (fs::exists(dir))
         for (const auto& e : fs::directory_iterator(dir))
-            if (e.path().extension() == ".bin") out.push_back(e.path());
+            if (e.path().filename().string().rfind("landmark-model-", 0) == 0) out.push_back(e.path());
     return out;
 }
 
@@ -56,7 +56,8 @@ TEST(ModelCache, TracksAreTheSameFromTheModelTheCacheAndARebuiltCache) {
     const std::string mapped = capture("", "mapped.tsv");  // maps it
     EXPECT_EQ(direct, first);
     EXPECT_EQ(direct, mapped);
-    EXPECT_EQ(cache_files(cache / "oris").size(), 1u) << "no temporary left behind";
+    EXPECT_EQ(std::distance(fs::directory_iterator(cache / "oris"), fs::directory_iterator{}), 2)
+        << "the landmark model and the face detector, no temporary left behind";
 
     // a damaged cache (cut short) is not read: it is rebuilt, and the track is the same
     fs::resize_file(file, bytes / 2);

@@ -1,0 +1,56 @@
+#pragma once
+//! \file `oris eval resynth`: leave-one-clip-out resynthesis. Every clip is mapped once (capture,
+//! phone timings, key postures, author/corpus_build.h); for each clip a library is built from the
+//! others' pooled targets, the clip's own phone timings are animated at its frame rate on the rig,
+//! and the rig's lip openness and width are correlated with the tracked ones (Pearson r, and the
+//! best r within +-max_lag frames), for the built library and, beside it, the starter library.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "author/corpus_build.h"
+#include "library/viseme_library.h"
+#include "rig/rig_io.h"
+
+namespace oris::author {
+
+//! Pearson correlation of two equally long series; nullopt when shorter than 3 or either is
+//! constant.
+std::optional<double> pearson(const std::vector<double>& a, const std::vector<double>& b);
+
+//! The best Pearson r of a against b shifted by -max_lag..max_lag samples (b[i + lag] with a[i]);
+//! `lag` receives the shift.
+std::optional<double> best_lagged_pearson(const std::vector<double>& a, const std::vector<double>& b, int max_lag,
+                                          int* lag = nullptr);
+
+//! One library's agreement with one clip.
+struct ResynthScore {
+    std::optional<double> openness_r, openness_r_lag, width_r, width_r_lag;
+    int openness_lag = 0, width_lag = 0;
+};
+
+struct ResynthClip {
+    std::string clip;
+    int frames = 0;       //!< valid frames compared
+    ResynthScore built, starter;
+    std::string status;   //!< "used" or why the clip was left out
+};
+
+struct ResynthOptions {
+    CorpusOptions corpus;  //!< corpus.build.base: the starter (compared, and for filling)
+    int max_lag = 2;       //!< frames
+};
+
+struct ResynthReport {
+    std::vector<ResynthClip> clips;
+    ResynthScore mean_built, mean_starter;  //!< over the clips with a value
+};
+
+//! Leave-one-out over `clips` (at least 2 usable). \throw oris::InvalidInput without a starter or
+//! with fewer than 2 usable clips.
+ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
+                                   const std::vector<ClipSpec>& clips,
+                                   const ResynthOptions& options);
+
+}  // namespace oris::author

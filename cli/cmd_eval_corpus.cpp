@@ -1,0 +1,97 @@
+// oris eval resynth: leave-one-clip-out resynthesis of a corpus (oris::author does the work;
+// this file parses the options and prints the tables).
+
+#include <memory>
+
+#include "author/eval_corpus.h"
+#include "cli/common.h"
+#include "cli/registry.h"
+#include "library/viseme_library.h"
+#include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
+
+namespace oris::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+std::string r_text(const std::optional<double>& r) { return r ? fixed(*r, 2) : "  - "; }
+ordered_json r_json(const std::optional<double>& r) { return r ? ordered_json(*r) : ordered_json(nullptr); }
+
+ordered_json score_json(const author::ResynthScore& s) {
+    return {{"openness_r", r_json(s.openness_r)}, {"openness_r_lag", r_json(s.openness_r_lag)},
+            {"openness_lag", s.openness_lag},     {"width_r", r_json(s.width_r)},
+            {"width_r_lag", r_json(s.width_r_lag)}, {"width_lag", s.width_lag}};
+}
+
+std::string score_text(const author::ResynthScore& s) {
+    return r_text(s.openness_r) + "  " + r_text(s.openness_r_lag) + "  " + r_text(s.width_r) + "  " +
+           r_text(s.width_r_lag);
+}
+
+struct ResynthOpts {
+    std::string rig, manifest, starter;
+    std::vector<std::string> clips;
+    int jobs = 1, max_lag = 2;
+};
+
+void add_resynth(CLI::App& eval, Report& report) {
+    auto* cmd = eval.add_subcommand(
+        "resynth", "leave one clip out: build from the others, animate the clip's phones, correlate the lips");
+    auto o = std::make_shared<ResynthOpts>();
+    cmd->add_option("clips", o->clips, "video clips (or --manifest)")->check(CLI::ExistingFile);
+    cmd->add_option("--rig", o->rig, "rig file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--manifest", o->manifest, "clips, as oris build reads them")->check(CLI::ExistingFile);
+    cmd->add_option("--starter", o->starter, "starter library (default: starter_library.json beside the rig)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
+    cmd->add_option("--max-lag", o->max_lag, "best r within +-this many frames")->capture_default_str()->check(CLI::Range(0, 25));
+    cmd->callback([o, &report] {
+        std::vector<author::ClipSpec> clips;
+        if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
+        for (const auto& c : o->clips) clips.push_back({c, std::nullopt, std::nullopt, ""});
+        if (clips.size() < 2) throw InvalidInput("eval resynth: give at least 2 clips (or --manifest)");
+        const auto face = rig::load_rigged_face(o->rig);
+        std::string starter = o->starter;
+        if (starter.empty()) starter = (std::filesystem::path(o->rig).parent_path() / "starter_library.json").string();
+        author::ResynthOptions opt;
+        opt.corpus.jobs = o->jobs;
+        opt.corpus.build.base = author::BaseLibrary{library::read_library(starter), starter};
+        opt.corpus.build.fill_uncovered = true;
+        opt.max_lag = o->max_lag;
+        const auto r = author::evaluate_resynthesis(face, clips, opt);
+        report.lines.push_back("leave-one-clip-out resynthesis on " + face.rig.id + " (Pearson r with the tracked lips; "
+                               "lag = best within +-" + std::to_string(o->max_lag) + " frames)");
+        report.lines.push_back("clip                        built: open  lag  width lag | starter: open  lag  width lag");
+        ordered_json rows = ordered_json::array();
+        for (const auto& c : r.clips) {
+            const std::string name = std::filesystem::path(c.clip).filename().string();
+            if (c.status != "used") {
+                report.lines.push_back("  " + name + ": " + c.status);
+                rows.push_back({{"clip", c.clip}, {"status", c.status}});
+                continue;
+            }
+            std::string padded = name;
+            padded.resize(std::max<std::size_t>(name.size(), 28), ' ');
+            report.lines.push_back(padded + score_text(c.built) + " |        " + score_text(c.starter));
+            rows.push_back({{"clip", c.clip}, {"frames", c.frames}, {"built", score_json(c.built)},
+                            {"starter", score_json(c.starter)}, {"status", c.status}});
+        }
+        std::string mean = "mean";
+        mean.resize(28, ' ');
+        report.lines.push_back(mean + score_text(r.mean_built) + " |        " + score_text(r.mean_starter));
+        report.summary = {{"command", "eval resynth"}, {"rig", face.rig.id}, {"starter", starter},
+                          {"max_lag", o->max_lag}, {"clips", rows}, {"mean_built", score_json(r.mean_built)},
+                          {"mean_starter", score_json(r.mean_starter)}};
+    });
+}
+
+void add_eval_corpus_commands(CLI::App& app, Report& report) {
+    auto& eval = subcommand_group(app, "eval", "evaluations: measured figures of oris against real data");
+    add_resynth(eval, report);
+}
+
+const CommandRegistrar kEvalCorpusRegistrar(80, add_eval_corpus_commands);
+
+}  // namespace
+}  // namespace oris::cli

@@ -3,6 +3,8 @@
 
 #include "author/eval_corpus.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -172,6 +174,101 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
         }
     mean_into(out.mean_built, built_scores);
     mean_into(out.mean_starter, starter_scores);
+    return out;
+}
+
+IdentifyReport evaluate_identification(const rig::RiggedFace& face,
+                                       const library::VisemeLibrary& lib,
+                                       const fit::VisemeTargets& pooled) {
+    constexpr std::array<LipDim, 3> kFeatures{LipDim::Width, LipDim::Openness, LipDim::OuterHeight};
+    constexpr int kClasses = 8;
+    constexpr double kSilenceS = 0.4, kVisemeS = 0.2;  // the stimulus: 0.4 s, the viseme 0.2 s, 0.4 s
+    IdentifyReport out;
+    std::array<std::vector<int>, kClasses> codes;
+    for (int c = 1; c < library::kVisemeCount; ++c)
+        if (const auto k = speech::perceptual_class(c)) codes[static_cast<std::size_t>(*k - 'a')].push_back(c);
+    for (const auto& cs : codes) {
+        std::string name;
+        for (int c : cs) {
+            if (!name.empty()) name += ' ';
+            name += library::kVisemeCodes[static_cast<std::size_t>(c)];
+        }
+        out.classes.push_back(name);
+    }
+    // Real centroids: the median of each class's key postures, and the within-class spread.
+    const auto set = speech::parse_phone_set(pooled.phone_set);
+    std::array<std::array<std::vector<double>, 3>, kClasses> real;
+    for (const auto& t : pooled.targets) {
+        const auto code = speech::map_phone(t.label, set);
+        if (!code) continue;
+        const auto k = speech::perceptual_class(*code);
+        if (!k) continue;
+        for (const auto& o : t.observations)
+            if (std::all_of(kFeatures.begin(), kFeatures.end(), [&](LipDim d) { return o.normalised[d].has_value(); }))
+                for (std::size_t f = 0; f < kFeatures.size(); ++f)
+                    real[static_cast<std::size_t>(*k - 'a')][f].push_back(*o.normalised[kFeatures[f]]);
+    }
+    std::array<std::optional<std::array<double, 3>>, kClasses> centroid;
+    std::array<std::vector<double>, 3> deviations;
+    for (int k = 0; k < kClasses; ++k) {
+        const auto& r = real[static_cast<std::size_t>(k)];
+        out.real_samples.push_back(static_cast<int>(r[0].size()));
+        if (r[0].empty()) continue;
+        std::array<double, 3> c{};
+        for (std::size_t f = 0; f < 3; ++f) {
+            c[f] = fit::median(r[f]);
+            for (double v : r[f]) deviations[f].push_back(std::abs(v - c[f]));
+        }
+        centroid[static_cast<std::size_t>(k)] = c;
+    }
+    std::array<double, 3> spread{};
+    for (std::size_t f = 0; f < 3; ++f)
+        spread[f] = deviations[f].empty() ? 1.0 : std::max(fit::kMadToSigma * fit::median(deviations[f]), 1e-3);
+    // The stimuli, animated and measured at each viseme's key.
+    const rig::Deformer deformer(face.rig, face.mesh);
+    std::vector<glm::dvec3> rest, posed;
+    deformer.pose(Activations{}, rest);
+    library::AnimateOptions o;
+    o.fps = 25;
+    o.limits = library::rig_limits(face.rig);
+    out.rates.assign(kClasses, std::vector<double>(kClasses, 0.0));
+    out.stimuli.assign(kClasses, 0);
+    for (int k = 0; k < kClasses; ++k)
+        for (int code : codes[static_cast<std::size_t>(k)]) {
+            speech::PhonemeTimeline t;
+            t.phones = {{0.0, kSilenceS, 0, "sil"},
+                        {kSilenceS, kSilenceS + kVisemeS, code, std::string(library::kVisemeCodes[static_cast<std::size_t>(code)])},
+                        {kSilenceS + kVisemeS, 2 * kSilenceS + kVisemeS, 0, "sil"}};
+            const auto frames = library::animate_at(t, lib, {}, o, {kSilenceS + kVisemeS / 2});
+            deformer.pose(frames.front().contractions, posed);
+            const auto m = rig::measure_lips_full(face.rig, posed, rest);
+            int best = -1;
+            double best_d = 0;
+            for (int j = 0; j < kClasses; ++j) {
+                const auto& c = centroid[static_cast<std::size_t>(j)];
+                if (!c) continue;
+                double d = 0;
+                for (std::size_t f = 0; f < 3; ++f) {
+                    const double z = (m.normalised[kFeatures[f]].value_or(0.0) - (*c)[f]) / spread[f];
+                    d += z * z;
+                }
+                if (best < 0 || d < best_d) {
+                    best = j;
+                    best_d = d;
+                }
+            }
+            out.answers.push_back({std::string(library::kVisemeCodes[static_cast<std::size_t>(code)]), k, best});
+            ++out.stimuli[static_cast<std::size_t>(k)];
+            if (best >= 0) out.rates[static_cast<std::size_t>(k)][static_cast<std::size_t>(best)] += 1.0;
+        }
+    for (int k = 0; k < kClasses; ++k) {
+        auto& row = out.rates[static_cast<std::size_t>(k)];
+        const double n = out.stimuli[static_cast<std::size_t>(k)];
+        if (n > 0)
+            for (auto& v : row) v /= n;
+        out.correct.push_back(row[static_cast<std::size_t>(k)]);
+        out.mean_correct += row[static_cast<std::size_t>(k)] / kClasses;
+    }
     return out;
 }
 

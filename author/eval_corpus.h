@@ -53,4 +53,31 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                                    const std::vector<ClipSpec>& clips,
                                    const ResynthOptions& options);
 
+//! The paper's identification test, automated (`oris eval identify`): for each viseme of the
+//! eight perceptual classes of Table 2 (speech/phone_table.h), a silence-viseme-silence stimulus
+//! is animated with the library on the rig; a machine observer reads its lip dimensions at the
+//! viseme's key (normalised width, openness and outer height) and answers the class whose
+//! centroid, measured on the real clips' key postures, is nearest (each dimension divided by
+//! the real key postures' within-class spread). Geometry only: no appearance feature.
+struct IdentifyReport {
+    std::vector<std::string> classes;              //!< "p b m", "w", ... (Table 2 order a-h)
+    std::vector<std::vector<double>> rates;        //!< [presented][response], rows sum to 1
+    std::vector<int> stimuli;                      //!< per class
+    std::vector<int> real_samples;                 //!< real key postures behind each centroid
+    std::vector<double> correct;                   //!< per class: rates[i][i]
+    double mean_correct = 0;
+    //! Per stimulus: code, presented class index, answered class index.
+    struct Answer {
+        std::string code;
+        int presented = 0, answered = -1;
+    };
+    std::vector<Answer> answers;
+};
+
+//! The test of `lib` on `face` against centroids from `pooled` (real key postures, with their
+//! observations). Classes without real key postures get no centroid (they cannot be answered).
+IdentifyReport evaluate_identification(const rig::RiggedFace& face,
+                                       const library::VisemeLibrary& lib,
+                                       const fit::VisemeTargets& pooled);
+
 }  // namespace oris::author

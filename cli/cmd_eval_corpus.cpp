@@ -7,6 +7,8 @@
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "library/viseme_library.h"
+#include "media/confusion.h"
+#include "render/render.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 
@@ -86,9 +88,85 @@ void add_resynth(CLI::App& eval, Report& report) {
     });
 }
 
+// The paper's per-class identification rates where it gives them (issue 12: 95 % for /f,v/ and
+// /p,b,m/, 20 % for /sh,zh,z/); the other classes' rates are not quoted here.
+// Table 2 order: a /p b m/, b /w/, c /f v/, ..., h /sh zh z/.
+std::string paper_rate(std::size_t cls) {
+    if (cls == 0 || cls == 2) return "95";
+    if (cls == 7) return "20";
+    return "-";
+}
+
+struct IdentifyOpts {
+    std::string rig, manifest, starter, image;
+    std::vector<std::string> clips;
+    int jobs = 1;
+};
+
+void add_identify(CLI::App& eval, Report& report) {
+    auto* cmd = eval.add_subcommand(
+        "identify", "the paper's identification test, automated: classify each Table 2 viseme from its lips");
+    auto o = std::make_shared<IdentifyOpts>();
+    cmd->add_option("clips", o->clips, "video clips (or --manifest): the library and the real centroids")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--rig", o->rig, "rig file")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--manifest", o->manifest, "clips, as oris build reads them")->check(CLI::ExistingFile);
+    cmd->add_option("--starter", o->starter, "starter library (default: starter_library.json beside the rig)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
+    cmd->add_option("--image", o->image, "write the confusion matrix of the built library (PNG)");
+    cmd->callback([o, &report] {
+        std::vector<author::ClipSpec> clips;
+        if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
+        for (const auto& c : o->clips) clips.push_back({c, std::nullopt, std::nullopt, ""});
+        if (clips.empty()) throw InvalidInput("eval identify: give clips or --manifest");
+        const auto face = rig::load_rigged_face(o->rig);
+        std::string starter = o->starter;
+        if (starter.empty()) starter = (std::filesystem::path(o->rig).parent_path() / "starter_library.json").string();
+        author::CorpusOptions opt;
+        opt.jobs = o->jobs;
+        opt.build.base = author::BaseLibrary{library::read_library(starter), starter};
+        opt.build.fill_uncovered = true;
+        const auto built = author::build_from_clips(face, clips, opt);
+        const auto mine = author::evaluate_identification(face, built.report.library, built.pooled);
+        const auto ref = author::evaluate_identification(face, opt.build.base->library, built.pooled);
+        report.lines.push_back("identification of the eight Table 2 classes on " + face.rig.id +
+                               " (machine observer: nearest real-clip centroid of width, openness, outer height)");
+        report.lines.push_back("class        stimuli  real  built %  starter %  paper %");
+        ordered_json rows = ordered_json::array();
+        for (std::size_t k = 0; k < mine.classes.size(); ++k) {
+            std::string name = mine.classes[k];
+            name.resize(std::max<std::size_t>(name.size(), 13), ' ');
+            report.lines.push_back(name + std::to_string(mine.stimuli[k]) + "        " +
+                                   std::to_string(mine.real_samples[k]) + "    " + fixed(100 * mine.correct[k], 0) +
+                                   "        " + fixed(100 * ref.correct[k], 0) + "         " +
+                                   paper_rate(k));
+            rows.push_back({{"class", mine.classes[k]}, {"stimuli", mine.stimuli[k]},
+                            {"real_samples", mine.real_samples[k]}, {"built", mine.correct[k]},
+                            {"starter", ref.correct[k]}, {"rates", mine.rates[k]}});
+        }
+        report.lines.push_back("mean         " + std::string(21, ' ') + fixed(100 * mine.mean_correct, 0) +
+                               "        " + fixed(100 * ref.mean_correct, 0));
+        std::string answers = "answers (built):";
+        for (const auto& a : mine.answers)
+            answers += " " + a.code + "->" + (a.answered >= 0 ? mine.classes[static_cast<std::size_t>(a.answered)] : "?");
+        report.lines.push_back(answers);
+        if (!o->image.empty()) {
+            render::write_png(o->image, media::confusion_matrix_image(mine.classes, mine.rates,
+                                                                       "oris identification, " + face.rig.id +
+                                                                           " (built library)"));
+            report.lines.push_back("wrote " + o->image);
+        }
+        report.summary = {{"command", "eval identify"}, {"rig", face.rig.id}, {"classes", rows},
+                          {"mean_built", mine.mean_correct}, {"mean_starter", ref.mean_correct}};
+        if (!o->image.empty()) report.summary["image"] = o->image;
+    });
+}
+
 void add_eval_corpus_commands(CLI::App& app, Report& report) {
     auto& eval = subcommand_group(app, "eval", "evaluations: measured figures of oris against real data");
     add_resynth(eval, report);
+    add_identify(eval, report);
 }
 
 const CommandRegistrar kEvalCorpusRegistrar(80, add_eval_corpus_commands);

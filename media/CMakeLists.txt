@@ -6,6 +6,7 @@ oris_add_module(media
     detail/canvas.cpp
     face_image.cpp
     plot.cpp
+    confusion.cpp
     video_encoder.cpp
   PUBLIC oris::rig oris::render
   PRIVATE oris::speech)

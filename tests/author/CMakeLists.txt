@@ -3,9 +3,26 @@ add_executable(author_test
   build_test.cpp
   refit_validate_test.cpp
   report_html_test.cpp
-  corpus_build_test.cpp)
+  corpus_build_test.cpp
+  eval_corpus_test.cpp)
 target_link_libraries(author_test PRIVATE oris::author GTest::gtest_main oris_warnings)
 target_compile_definitions(author_test PRIVATE ${ORIS_TEST_DEFS})
 target_include_directories(author_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(author_test PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 gtest_discover_tests(author_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS author)
+# The evaluations of issue 12 as CTest cases: they print the README's resynthesis tables
+# (within talker s1 and across the six GRID talkers) and fail when the command fails.
+foreach(face makehuman mediapipe)
+  add_test(NAME eval_resynth_within_talker_${face}
+           COMMAND oris eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
+                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2)
+  add_test(NAME eval_resynth_across_talkers_${face}
+           COMMAND oris eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
+                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/six_talkers.tsv --jobs 2)
+  add_test(NAME eval_identify_${face}
+           COMMAND oris eval identify --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
+                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2
+                   --image ${CMAKE_CURRENT_BINARY_DIR}/identify_confusion_${face}.png)
+  set_tests_properties(eval_resynth_within_talker_${face} eval_resynth_across_talkers_${face}
+                       eval_identify_${face} PROPERTIES LABELS eval)
+endforeach()

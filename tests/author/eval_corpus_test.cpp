@@ -1,0 +1,59 @@
+// oris::author resynthesis (author/eval_corpus.h): the correlation helpers on known series, and
+// leave-one-clip-out on the bundled clips of GRID talker s1: the built library follows the
+// held-out clips' lips better than the starter library.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "author/eval_corpus.h"
+#include "author_support.h"
+
+namespace oris::author {
+namespace {
+
+constexpr double kExact = 1e-12;
+
+TEST(EvalCorpus, PearsonOfKnownSeries) {
+    EXPECT_NEAR(*pearson({1, 2, 3, 4}, {2, 4, 6, 8}), 1.0, kExact);
+    EXPECT_NEAR(*pearson({1, 2, 3, 4}, {8, 6, 4, 2}), -1.0, kExact);
+    EXPECT_FALSE(pearson({1, 1, 1}, {1, 2, 3})) << "a constant series has no correlation";
+    EXPECT_FALSE(pearson({1, 2}, {1, 2})) << "too short";
+    // b is a shifted by two samples: the lagged r finds the shift
+    std::vector<double> a, b;
+    for (int i = 0; i < 40; ++i) {
+        a.push_back(std::sin(0.4 * i) + 0.3 * std::sin(1.7 * i));
+        b.push_back(std::sin(0.4 * (i - 2)) + 0.3 * std::sin(1.7 * (i - 2)));
+    }
+    int lag = 0;
+    EXPECT_NEAR(*best_lagged_pearson(a, b, 2, &lag), 1.0, 1e-9);
+    EXPECT_EQ(lag, 2);
+    EXPECT_LT(*pearson(a, b), 0.9);
+}
+
+TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
+    const auto grid = oris::test::samples() / "grid";
+    std::vector<ClipSpec> clips;
+    for (const char* c : {"s1_bbas3a", "s1_bgah3a", "s1_bwig2p", "s1_lrak7s", "s1_lwwf7s", "s1_pbwx1s", "s1_swav1a"})
+        clips.push_back({grid / (std::string(c) + ".mpg"), grid / (std::string(c) + ".align"), std::nullopt, "s1"});
+    ResynthOptions o;
+    o.corpus.jobs = 2;
+    const auto starter = oris::test::samples() / "makehuman" / "starter_library.json";
+    o.corpus.build.base = BaseLibrary{library::read_library(starter), starter.string()};
+    o.corpus.build.fill_uncovered = true;
+    const auto r = evaluate_resynthesis(test::rigged("makehuman"), clips, o);
+    ASSERT_EQ(r.clips.size(), clips.size());
+    for (const auto& c : r.clips) {
+        EXPECT_EQ(c.status, "used") << c.clip;
+        ASSERT_TRUE(c.built.openness_r && c.starter.openness_r) << c.clip;
+        EXPECT_GE(*c.built.openness_r_lag, *c.built.openness_r) << "lag 0 is among the lags tried";
+        std::printf("[ resynth ] %s built %.2f starter %.2f\n", c.clip.c_str(), *c.built.openness_r, *c.starter.openness_r);
+    }
+    ASSERT_TRUE(r.mean_built.openness_r && r.mean_starter.openness_r);
+    std::printf("[ resynth ] mean openness r: built %.2f, starter %.2f\n", *r.mean_built.openness_r,
+                *r.mean_starter.openness_r);
+    EXPECT_GT(*r.mean_built.openness_r, *r.mean_starter.openness_r);
+}
+
+}  // namespace
+}  // namespace oris::author

@@ -153,6 +153,11 @@ TEST(KeyPostures, PoolsPerPhoneAndWritesTargets) {
     EXPECT_TRUE(j["targets"]["p"]["mm"]["protrusion"].is_null());
     EXPECT_NEAR(j["targets"]["aa"]["mm"]["openness"].get<double>(), 8.0, kTimeTol);
     for (const auto& name : kLipDimNames) EXPECT_TRUE(j["targets"]["aa"]["normalised"].contains(std::string(name)));
+    // every key posture, so `oris pool` can pool clips exactly
+    ASSERT_EQ(j["targets"]["p"]["observations"].size(), 2u);
+    EXPECT_EQ(j["targets"]["p"]["observations"][1]["frame"], 3);
+    EXPECT_NEAR(j["targets"]["p"]["observations"][0]["mm"]["openness"].get<double>(), 2.0, kTimeTol);
+    EXPECT_EQ(j["sources"].size(), 1u);
 }
 
 TEST(KeyPostures, Rules) {

@@ -7,6 +7,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "support/run_oris.h"
@@ -180,6 +183,56 @@ TEST(Cli, DemoPlacesPosesAndRendersBothFaces) {
         EXPECT_TRUE(fs::exists(out / face / "muscle_jaw.png")) << face;
         EXPECT_TRUE(fs::exists(out / face / "neutral_profile.png")) << face;
     }
+}
+
+}  // namespace
+
+namespace {
+
+std::string file_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The map and the reduce through the program: `oris capture --targets` per clip, `oris pool` of
+// the pools equals `oris pool` of the clips; `oris build` warns about a bad clip by name, builds
+// the others and prints the coverage table.
+TEST(Cli, PoolOfPoolsEqualsPoolOfClipsAndBuildWarnsAboutBadClips) {
+    const std::string grid = kSamples + "/grid/";
+    const std::vector<std::string> clips = {"s1_bbas3a", "s1_lwwf7s", "s1_swav1a"};
+    for (const auto& c : clips) {
+        const auto r = oris("capture " + grid + c + ".mpg --transcript " + grid + c + ".align -q -o " +
+                            (work() / (c + ".tsv")).string() + " --targets " + (work() / (c + ".targets.json")).string());
+        ASSERT_EQ(r.code, 0) << r.err;
+    }
+    auto t = [&](const std::string& name) { return (work() / name).string(); };
+    ASSERT_EQ(oris("pool " + t("s1_bbas3a.targets.json") + " " + t("s1_lwwf7s.targets.json") + " " +
+                   t("s1_swav1a.targets.json") + " -o " + t("all.json")).code, 0);
+    ASSERT_EQ(oris("pool " + t("s1_swav1a.targets.json") + " " + t("s1_bbas3a.targets.json") + " -o " + t("part.json")).code, 0);
+    const auto r = oris("pool " + t("part.json") + " " + t("s1_lwwf7s.targets.json") + " -o " + t("halves.json") + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["clips"], 3);
+    EXPECT_EQ(file_text(work() / "all.json"), file_text(work() / "halves.json"));
+    // a clip pooled twice is refused, naming it
+    const auto twice = oris("pool " + t("all.json") + " " + t("s1_lwwf7s.targets.json") + " -o " + t("x.json"));
+    EXPECT_EQ(twice.code, 1);
+    EXPECT_NE(twice.err.find("s1_lwwf7s"), std::string::npos) << twice.err;
+
+    {
+        std::ofstream img(work() / "grey.pgm", std::ios::binary);
+        img << "P5\n64 48\n255\n" << std::string(64 * 48, '\x80');
+    }
+    std::ofstream(work() / "clips.tsv") << grid << "s1_bbas3a.mpg\t" << grid << "s1_bbas3a.align\n"
+                                        << t("grey.pgm") << "\t-\tbin blue\n";
+    const auto b = oris("build --rig " + kSamples + "/makehuman/rig.json --manifest " + t("clips.tsv") + " -o " +
+                        t("lib.json") + " --jobs 2");
+    ASSERT_EQ(b.code, 0) << b.err;
+    EXPECT_NE(b.out.find("warning: " + t("grey.pgm")), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("1 of 2 clips used"), std::string::npos) << b.out;
+    EXPECT_NE(b.out.find("coverage"), std::string::npos) << b.out;
+    const auto lib = nlohmann::json::parse(file_text(work() / "lib.json"));
+    EXPECT_EQ(lib["build"]["clips"].size(), 2u);
+    EXPECT_EQ(lib["build"]["coverage"].size(), 56u);
 }
 
 }  // namespace

@@ -87,14 +87,26 @@ const hold = /(?:^#|&)t=([0-9.]+)/.exec(location.hash);
 let mixer = null, action = null, duration = 0, playing = false, started = 0;
 
 new GLTFLoader().parse(bytes('glb'), '', (gltf) => {
+  resize();
   const root = gltf.scene;
   scene.add(root);
   const meshes = [];
   root.traverse((o) => { if (o.isMesh && o.morphTargetInfluences) meshes.push(o); });
-  const box = new THREE.Box3().setFromObject(root);
+  // boxes from the rest positions (three's bounding boxes take in every morph target's extent)
+  root.updateMatrixWorld(true);
+  const restBox = (keep) => {
+    const b = new THREE.Box3(), v = new THREE.Vector3();
+    root.traverse((o) => {
+      if (!o.isMesh || !keep(o)) return;
+      const pos = o.geometry.attributes.position, index = o.geometry.index;
+      for (let i = 0; i < index.count; ++i) b.expandByPoint(v.fromBufferAttribute(pos, index.getX(i)).applyMatrix4(o.matrixWorld));
+    });
+    return b;
+  };
+  const box = restBox(() => true);
   const centre = box.getCenter(new THREE.Vector3()), size = box.getSize(new THREE.Vector3());
   const fov = camera.fov * Math.PI / 180;
-  camera.position.set(centre.x, centre.y, box.max.z + 0.6 * Math.max(size.x, size.y) / Math.tan(fov / 2));
+  camera.position.set(centre.x, centre.y, box.max.z + 0.55 * size.y / Math.tan(fov / 2));
   camera.near = size.z / 100; camera.far = 100 * (size.x + size.y + size.z);
   camera.updateProjectionMatrix();
   controls.target.copy(centre);
@@ -126,17 +138,18 @@ new GLTFLoader().parse(bytes('glb'), '', (gltf) => {
     else mixer.setTime(0);
   }
   // the mouth's box on screen, for scripts: the lip material's vertices projected
-  const lip = new THREE.Box3();
-  root.traverse((o) => { if (o.isMesh && o.material && o.material.name === 'lip') lip.expandByObject(o); });
+  const lip = restBox((o) => o.material && o.material.name === 'lip');
   if (!lip.isEmpty()) {
-    const r = renderer.domElement.getBoundingClientRect();
+    // in units of the canvas height from the canvas centre: the same whatever the window (the
+    // field of view is vertical)
     let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
     for (const x of [lip.min.x, lip.max.x]) for (const y of [lip.min.y, lip.max.y]) for (const z of [lip.min.z, lip.max.z]) {
       const p = new THREE.Vector3(x, y, z).project(camera);
-      const sx = r.left + (p.x + 1) / 2 * r.width, sy = r.top + (1 - p.y) / 2 * r.height;
+      const sx = p.x * camera.aspect / 2, sy = -p.y / 2;
       x0 = Math.min(x0, sx); x1 = Math.max(x1, sx); y0 = Math.min(y0, sy); y1 = Math.max(y1, sy);
     }
-    body.dataset.mouth = [x0, y0, x1, y1].map(Math.round).join(' ');
+    body.dataset.mouth = [x0, y0, x1, y1].map((v) => v.toFixed(4)).join(' ');
+
   }
   renderer.render(scene, camera);
   if (!body.dataset.status.startsWith('error')) body.dataset.status = 'ready';
@@ -156,6 +169,8 @@ document.getElementById('play').addEventListener('click', () => {
 audio.addEventListener('ended', () => { playing = false; });
 
 renderer.setAnimationLoop(() => {
+  const c = renderer.domElement;
+  if (c.clientWidth !== view.clientWidth || c.clientHeight !== view.clientHeight) resize();
   if (mixer && playing) {
     // the audio is the clock: the face follows it, so the two stay in sync
     const t = audio.src && !audio.paused ? audio.currentTime : performance.now() / 1000 - started;
@@ -171,8 +186,8 @@ renderer.setAnimationLoop(() => {
 constexpr const char* kStyle = R"CSS(
 html, body { margin: 0; height: 100%; font: 13px sans-serif; background: #202226; color: #ddd; }
 body { display: flex; }
-#view { flex: 1; min-width: 0; }
-#side { width: 250px; overflow-y: auto; padding: 8px; box-sizing: border-box; }
+#view { flex: 1; min-width: 0; height: 100vh; overflow: hidden; }
+#side { width: 250px; height: 100vh; overflow-y: auto; overflow-x: hidden; padding: 8px; box-sizing: border-box; }
 #side label { display: block; white-space: nowrap; }
 #side input[type=range] { width: 120px; vertical-align: middle; }
 audio { width: 100%; }

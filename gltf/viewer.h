@@ -8,7 +8,9 @@
 //!
 //! The page reports to scripts (and tests) through `document.body.dataset`: status ("loading",
 //! "ready", or "error: ..."), errors (count of console errors and uncaught exceptions), and
-//! mouth (the lip material's screen box "x0 y0 x1 y1" in CSS pixels). `#t=SECONDS` in the URL
+//! mouth (the lip material's rest box on screen, "x0 y0 x1 y1" measured from the canvas centre in
+//! units of the canvas height, x right, y down: the same in any window, the field of view being
+//! vertical). The canvas is the window less the 250-pixel side panel on the right. `#t=SECONDS` in the URL
 //! stops the animation at that time instead of playing it.
 
 #include <cstddef>

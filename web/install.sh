@@ -5,7 +5,14 @@
 # three.js from this installed copy.
 set -euo pipefail
 cd "$(dirname "$0")"
-command -v npm >/dev/null || { echo "web/install.sh: npm not found (Debian: apt-get install npm)" >&2; exit 1; }
+if ! command -v npm >/dev/null; then  # Debian's nodejs comes without npm: its own package
+  if [ "$(id -u)" -eq 0 ]; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends npm
+  else
+    echo "web/install.sh: npm not found (Debian: apt-get install npm)" >&2
+    exit 1
+  fi
+fi
 stamp=node_modules/.oris-installed
 if [ -f "$stamp" ] && [ "$stamp" -nt package-lock.json ] && [ -f node_modules/three/build/three.module.js ] \
    && [ -f node_modules/gltf-validator/index.js ]; then

@@ -264,24 +264,18 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
     for (std::size_t r = 0; r < kRegions.size(); ++r) {
         const auto& list = by_region[r];
         if (list.empty()) continue;
-        int idx = 0;
         const auto [lo, hi] = std::minmax_element(list.begin(), list.end());
-        if (n <= 65535) {
-            std::vector<std::uint16_t> i16(list.begin(), list.end());
-            idx = b.accessor({{"bufferView", b.view(i16.data(), i16.size() * 2, kElementArrayBuffer)},
-                              {"componentType", kUnsignedShort},
-                              {"count", list.size()},
-                              {"type", "SCALAR"},
-                              {"min", {*lo}},
-                              {"max", {*hi}}});
-        } else {
-            idx = b.accessor({{"bufferView", b.view(list.data(), list.size() * 4, kElementArrayBuffer)},
-                              {"componentType", kUnsignedInt},
-                              {"count", list.size()},
-                              {"type", "SCALAR"},
-                              {"min", {*lo}},
-                              {"max", {*hi}}});
-        }
+        const bool small = n <= 65535;
+        std::vector<std::uint16_t> i16;
+        if (small) i16.assign(list.begin(), list.end());
+        const int view = small ? b.view(i16.data(), i16.size() * 2, kElementArrayBuffer)
+                               : b.view(list.data(), list.size() * 4, kElementArrayBuffer);
+        const int idx = b.accessor({{"bufferView", view},
+                                    {"componentType", small ? kUnsignedShort : kUnsignedInt},
+                                    {"count", list.size()},
+                                    {"type", "SCALAR"},
+                                    {"min", {*lo}},
+                                    {"max", {*hi}}});
         const auto& look = kRegions[r];
         materials.push_back({{"name", look.name},
                              {"pbrMetallicRoughness",

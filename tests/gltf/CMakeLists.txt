@@ -18,7 +18,7 @@ add_executable(export_cli_test export_cli_test.cpp)
 target_link_libraries(export_cli_test PRIVATE oris::produce oris::speech TinyGLTF::TinyGLTF PNG::PNG
   GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)
 target_compile_definitions(export_cli_test PRIVATE ORIS_BINARY="$<TARGET_FILE:oris>" ${ORIS_TEST_DEFS}
-  ORIS_WEB_DIR="${PROJECT_SOURCE_DIR}/web")
+  ORIS_WEB_DIR="${PROJECT_SOURCE_DIR}/web" ORIS_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_include_directories(export_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(export_cli_test PRIVATE -Wno-maybe-uninitialized)
 add_dependencies(export_cli_test oris)

@@ -203,6 +203,21 @@ TEST(ExportCliTest, OculusCurvesSumToOne) {
     EXPECT_GT(open, 0.5);  // "hello" has an open vowel? at least one vowel key is reached
 }
 
+TEST(ExportCliTest, BlenderImportsTheShapeKeys) {
+    if (!have("blender")) GTEST_SKIP() << "blender is not installed: the Blender import test is skipped";
+    const fs::path glb = work() / "blender.glb";
+    auto r = oris("export --rig " + kSamples + "/mediapipe/rig.json --names all -o " + q(glb));
+    ASSERT_EQ(r.code, 0) << r.err;
+    r = sh("blender -b --python " + q(fs::path(ORIS_TEST_SOURCE_DIR) / "blender_import.py") + " -- " + q(glb));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto at = r.out.find("ORIS ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(r.out.substr(at + 5, r.out.find('\n', at) - at - 5));
+    const auto model = oris::test::load_glb(glb.string());
+    EXPECT_EQ(j["shape_keys"].get<std::vector<std::string>>(), oris::test::target_names(model));
+    EXPECT_EQ(j["shape_keys"].size(), 77u);
+}
+
 // Reads an RGB(A) PNG into 8-bit RGBA.
 std::vector<unsigned char> read_png(const fs::path& path, int& w, int& h) {
     png_image img{};

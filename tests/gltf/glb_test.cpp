@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "gltf/glb.h"
 #include "library/morph_targets.h"
 #include "library/posture.h"
+#include "library/starter.h"
+#include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "gltf_support.h"
 #include "rig/deform.h"
@@ -217,3 +220,50 @@ TEST(GlbTest, AnimationSamplersHaveOneKeyPerFrame) {
 }
 
 }  // namespace
+
+namespace {
+
+// What a glTF viewer shows for a frame of an animation .glb: morph targets summed, then linear
+// blend skinning with the jaw joint turned by c_jaw * max angle about its axis through the pivot.
+std::vector<glm::dvec3> skinned_frame(const rig::Deformer& d, const Activations& clamped) {
+    const auto& rig = d.rig();
+    std::vector<glm::dvec3> p = d.rest();
+    for (int id = 1; id < kActuatorCount; ++id) {
+        const auto& b = d.basis(id);
+        for (std::size_t k = 0; k < b.vertex.size(); ++k) p[static_cast<std::size_t>(b.vertex[k])] += clamped[id] * b.displacement[k];
+    }
+    const double phi = clamped[kJawId] * rig.jaw.max_angle_deg * M_PI / 180;
+    const glm::dvec3 axis = glm::normalize(rig.jaw.axis);
+    for (std::size_t k = 0; k < rig.jaw.weight_vertices.size(); ++k) {
+        auto& v = p[static_cast<std::size_t>(rig.jaw.weight_vertices[k])];
+        const double w = std::clamp(rig.jaw.weight_values[k], 0.0, 1.0);
+        const glm::dvec3 r = v - rig.jaw.pivot;
+        const glm::dvec3 rot = r * std::cos(phi) + glm::cross(axis, r) * std::sin(phi) + axis * (glm::dot(axis, r) * (1 - std::cos(phi)));
+        v = rig.jaw.pivot + (1 - w) * r + w * rot;
+    }
+    return p;
+}
+
+}  // namespace
+
+// The animation's jaw is a joint (glTF skins blend linearly), oris turns each vertex by its own
+// weighted angle: the two differ where the jaw weight is between 0 and 1. The figure is measured
+// here (README "glTF export") and bounded so that it cannot grow unnoticed.
+TEST(GlbTest, AnimatedJawJointStaysCloseToThePose) {
+    constexpr double kJawJointBoundMm = 1.0;  // measured 0.53 and 0.51 mm on 2026-12-18 (README)
+    for (const auto& f : faces()) {
+        const rig::Deformer d(f.face.rig, f.face.mesh);
+        const auto timeline = speech::read_transcript(std::string(ORIS_TEST_DATA_DIR) + "/speech/hello.lab", {});
+        library::AnimateOptions o;
+        o.limits = library::rig_limits(f.face.rig);
+        double worst = 0;
+        for (const auto& frame : library::animate(timeline, f.lib, {}, o)) {
+            const Activations c = d.clamped(frame.contractions);
+            const auto want = d.pose(c), got = skinned_frame(d, c);
+            for (std::size_t v = 0; v < want.size(); ++v) worst = std::max(worst, glm::length(want[v] - got[v]));
+        }
+        std::printf("%s: animated glb vs oris pose, worst vertex %.4f mm\n", f.name.c_str(), worst);
+        RecordProperty(f.name + "_jaw_joint_worst_mm", std::to_string(worst));
+        EXPECT_LT(worst, kJawJointBoundMm) << f.name;
+    }
+}

@@ -1,0 +1,17 @@
+# Imports a .glb in Blender (headless: blender -b --python THIS -- FILE.glb) and prints one JSON
+# line: {"shape_keys": [names without Blender's "Basis"]} of the first mesh that has shape keys.
+import json
+import sys
+
+import bpy
+
+path = sys.argv[sys.argv.index("--") + 1]
+bpy.ops.wm.read_factory_settings(use_empty=True)
+bpy.ops.import_scene.gltf(filepath=path)
+names = []
+for obj in bpy.data.objects:
+    keys = obj.data.shape_keys if obj.type == "MESH" else None
+    if keys:
+        names = [k.name for k in keys.key_blocks if k.name != "Basis"]
+        break
+print("ORIS " + json.dumps({"shape_keys": names}))

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(oris VERSION 0.1.0 LANGUAGES CXX)
+project(oris VERSION 0.2.0 LANGUAGES C CXX)
 
 # ---- options ---------------------------------------------------------------------------------
 option(ORIS_WARNINGS_AS_ERRORS "-Werror on oris targets" OFF)  # .ci/run turns it on
@@ -87,6 +87,10 @@ foreach(module speech capture fit library media author produce cli)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# ---- the installed package (liboris, orisConfig.cmake, oris.pc, cpack) and the C interface ----
+include(cmake/package.cmake)
+add_subdirectory(capi)
 
 # ---- tests and benchmarks --------------------------------------------------------------------
 if(ORIS_BUILD_TESTS)

@@ -6,6 +6,9 @@ oris_add_module(library
     starter.cpp
     lip_checks.cpp
     animate.cpp
+    stream.cpp
+    morph_names.cpp
+    stream_session.cpp
     posture.cpp
     check.cpp
   PUBLIC oris::rig oris::speech

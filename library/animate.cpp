@@ -6,6 +6,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "library/detail/passes.h"
 #include "speech/phone_table.h"
 #include "speech/phonemes.h"
 #include "rig/vocab/errors.h"
@@ -14,9 +15,7 @@
 namespace oris::library {
 namespace {
 
-constexpr double kKeyMergeS = 1e-9;         // keys closer than this are one key
-constexpr double kMaxDynamicsStepS = 1e-3;  // integration sub-step of the muscle dynamics
-
+using detail::kKeyMergeS;
 
 int code_of(std::string_view c) { return viseme_index(c); }
 
@@ -41,43 +40,17 @@ bool is_weak(int code) {
     return c == LipClass::Schwa || c == LipClass::Lateral || c == LipClass::Tongue;
 }
 
-// Fritsch-Carlson monotone cubic through (x_k, y_k), evaluated at t.
-double monotone_cubic(const std::vector<double>& x,
-                      const std::vector<double>& y,
-                      std::size_t k,
-                      double t,
-                      const std::vector<double>& m) {
-    const double h = x[k + 1] - x[k];
-    const double s = (t - x[k]) / h;
-    const double s2 = s * s, s3 = s2 * s;
-    return (2 * s3 - 3 * s2 + 1) * y[k] + (s3 - 2 * s2 + s) * h * m[k] +
-           (-2 * s3 + 3 * s2) * y[k + 1] + (s3 - s2) * h * m[k + 1];
-}
-
+// Fritsch-Carlson monotone cubic tangents through (x_k, y_k).
 std::vector<double> fritsch_carlson_tangents(const std::vector<double>& x,
                                              const std::vector<double>& y) {
-    const std::size_t n = x.size();
-    std::vector<double> m(n, 0.0);
-    if (n < 2) return m;
-    std::vector<double> d(n - 1);
-    for (std::size_t k = 0; k + 1 < n; ++k) d[k] = (y[k + 1] - y[k]) / (x[k + 1] - x[k]);
-    m[0] = d[0];
-    m[n - 1] = d[n - 2];
-    for (std::size_t k = 1; k + 1 < n; ++k)
-        m[k] = (d[k - 1] * d[k] <= 0) ? 0.0 : (d[k - 1] + d[k]) / 2;
-    for (std::size_t k = 0; k + 1 < n; ++k) {
-        if (d[k] == 0) {
-            m[k] = m[k + 1] = 0;
-            continue;
-        }
-        const double a = m[k] / d[k], b = m[k + 1] / d[k];
-        const double r = a * a + b * b;
-        if (r > 9) {
-            const double tau = 3 / std::sqrt(r);
-            m[k] = tau * a * d[k];
-            m[k + 1] = tau * b * d[k];
-        }
-    }
+    std::vector<double> m;
+    m.reserve(x.size());
+    detail::MonotoneTangents builder;
+    double out[2];
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (builder.push(x[k], y[k], out) == 1) m.push_back(out[0]);
+    const int rest = builder.finish(out);
+    for (int i = 0; i < rest; ++i) m.push_back(out[i]);
     return m;
 }
 
@@ -104,12 +77,10 @@ std::vector<Activations> interpolate(const std::vector<Key>& keys,
                 const std::size_t k =
                     static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin()) -
                     1;
-                if (how == Interpolation::Linear) {
-                    const double s = (t - x[k]) / (x[k + 1] - x[k]);
-                    v = y[k] + s * (y[k + 1] - y[k]);
-                } else {
-                    v = monotone_cubic(x, y, k, t, m);
-                }
+                if (how == Interpolation::Linear)
+                    v = detail::lerp(x[k], x[k + 1], y[k], y[k + 1], t);
+                else
+                    v = detail::hermite(x[k], x[k + 1], y[k], y[k + 1], m[k], m[k + 1], t);
             }
             out[i][p] = v;
         }
@@ -121,34 +92,10 @@ std::vector<Activations> coarticulate(const std::vector<Key>& keys,
                                       const std::vector<double>& times,
                                       const DominanceTable& dom) {
     std::vector<Activations> out(times.size());
-    std::vector<double> logd(keys.size());
-    for (std::size_t i = 0; i < times.size(); ++i) {
-        const double t = times[i];
-        for (int p = 0; p < kActuatorCount; ++p) {
-            // log-domain weights so far-away segments cannot underflow the denominator to 0
-            double best = -INFINITY;
-            for (std::size_t s = 0; s < keys.size(); ++s) {
-                const auto c = static_cast<std::size_t>(keys[s].code);
-                const double tau = keys[s].time_s - t;  // >= 0: the segment is still to come
-                const double theta =
-                    tau >= 0 ? dom.theta_anticipation_per_s[c] : dom.theta_carryover_per_s[c];
-                const double alpha = dom.alpha[c][static_cast<std::size_t>(p)];
-                logd[s] = alpha > 0 ? std::log(alpha) - theta * std::abs(tau) : -INFINITY;
-                best = std::max(best, logd[s]);
-            }
-            if (!std::isfinite(best)) {
-                out[i][p] = 0;
-                continue;
-            }
-            double num = 0, den = 0;
-            for (std::size_t s = 0; s < keys.size(); ++s) {
-                const double d = std::exp(logd[s] - best);
-                num += d * keys[s].target[p];
-                den += d;
-            }
-            out[i][p] = num / den;
-        }
-    }
+    std::vector<double> w(keys.size());
+    for (std::size_t i = 0; i < times.size(); ++i)
+        for (int p = 0; p < kActuatorCount; ++p)
+            out[i][p] = detail::coarticulate_at(keys, times[i], p, dom, w.data());
     return out;
 }
 
@@ -158,27 +105,12 @@ std::vector<Activations> dynamics(const std::vector<Key>& keys,
                                   double lead) {
     std::vector<Activations> out(times.size());
     // the target is the segment's key target, switched on `lead` seconds early
-    auto target_index = [&](double t) {
-        const double u = t + lead;
-        for (std::size_t k = 0; k < keys.size(); ++k)
-            if (u < keys[k].end_s) return k;
-        return keys.size() - 1;
-    };
-    Activations x = keys.front().target, v;
-    double t = 0;
+    detail::DynamicsState s;
+    s.x = keys.front().target;
     for (std::size_t i = 0; i < times.size(); ++i) {
         ORIS_CHECK(i == 0 || times[i] >= times[i - 1], "dynamics: times must be increasing");
-        while (t < times[i] - 1e-12) {
-            const double dt = std::min(kMaxDynamicsStepS, times[i] - t);
-            const Activations& xt = keys[target_index(t)].target;
-            for (int p = 0; p < kActuatorCount; ++p) {
-                // semi-implicit Euler on x'' = w^2 (x_T - x) - 2 w x' (critical damping, m = 1)
-                v[p] += dt * (omega * omega * (xt[p] - x[p]) - 2 * omega * v[p]);
-                x[p] += dt * v[p];
-            }
-            t += dt;
-        }
-        out[i] = x;
+        detail::advance_dynamics(s, keys, times[i], omega, lead, [](double, std::size_t) {});
+        out[i] = s.x;
     }
     return out;
 }
@@ -494,5 +426,89 @@ std::vector<AnimationFrame> animate(const speech::PhonemeTimeline& timeline,
     options.validate();
     return animate_at(timeline, lib, mood, options, frame_times(timeline.end_s(), options.fps));
 }
+
+namespace detail {
+
+void MonotoneTangents::limit(double d, double& mk, double& mk1) {
+    if (d == 0) {
+        mk = mk1 = 0;
+        return;
+    }
+    const double a = mk / d, b = mk1 / d;
+    const double r = a * a + b * b;
+    if (r > 9) {
+        const double tau = 3 / std::sqrt(r);
+        mk = tau * a * d;
+        mk1 = tau * b * d;
+    }
+}
+
+int MonotoneTangents::push(double x, double y, double* out) {
+    int emitted = 0;
+    if (count_ >= 1) {
+        const double d = (y - y_) / (x - x_);
+        if (count_ == 1) {
+            m_ = d;  // the first point's tangent: the first slope
+        } else {
+            double next = (d_ * d <= 0) ? 0.0 : (d_ + d) / 2;  // the last point's, interior
+            limit(d_, m_, next);
+            out[0] = m_;
+            emitted = 1;
+            m_ = next;
+        }
+        d_ = d;
+    }
+    x_ = x;
+    y_ = y;
+    ++count_;
+    return emitted;
+}
+
+int MonotoneTangents::finish(double* out) const {
+    if (count_ == 0) return 0;
+    if (count_ == 1) {
+        out[0] = 0;
+        return 1;
+    }
+    double first = m_, last = d_;  // the last point's tangent: the last slope
+    limit(d_, first, last);
+    out[0] = first;
+    out[1] = last;
+    return 2;
+}
+
+double dominance(std::span<const Key> keys, double t, int p, const DominanceTable& dom, double* w) {
+    // log-domain weights so far-away segments cannot underflow the denominator to 0
+    double best = -INFINITY;
+    for (std::size_t s = 0; s < keys.size(); ++s) {
+        const auto c = static_cast<std::size_t>(keys[s].code);
+        const double tau = keys[s].time_s - t;  // >= 0: the segment is still to come
+        const double theta =
+            tau >= 0 ? dom.theta_anticipation_per_s[c] : dom.theta_carryover_per_s[c];
+        const double alpha = dom.alpha[c][static_cast<std::size_t>(p)];
+        w[s] = alpha > 0 ? std::log(alpha) - theta * std::abs(tau) : -INFINITY;
+        best = std::max(best, w[s]);
+    }
+    if (!std::isfinite(best)) {
+        for (std::size_t s = 0; s < keys.size(); ++s) w[s] = 0;
+        return 0;
+    }
+    double den = 0;
+    for (std::size_t s = 0; s < keys.size(); ++s) {
+        w[s] = std::exp(w[s] - best);
+        den += w[s];
+    }
+    return den;
+}
+
+double coarticulate_at(std::span<const Key> keys, double t, int p, const DominanceTable& dom, double* w) {
+    const double den = dominance(keys, t, p, dom, w);
+    if (den == 0) return 0;
+    double num = 0;
+    for (std::size_t s = 0; s < keys.size(); ++s) num += w[s] * keys[s].target[p];
+    return num / den;
+}
+
+}  // namespace detail
 
 }  // namespace oris::library

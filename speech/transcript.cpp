@@ -19,7 +19,6 @@ using formats::RawTranscript;
 using formats::raw_where;
 using formats::where;
 
-constexpr double kGapFillS = 1e-6;  // gaps shorter than this are rounding, not silence
 constexpr double kOverlapTolS = 1e-6;
 
 

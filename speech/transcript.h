@@ -24,6 +24,9 @@ struct TimedPhone {
     std::string label;  //!< the label as read (a phone, or for Rhubarb a mouth shape)
 };
 
+//! Gaps between phones shorter than this are rounding, not silence (reading and streaming alike).
+inline constexpr double kGapFillS = 1e-6;
+
 //! Phones in time order, not overlapping; gaps are filled with silence (code 0) on reading.
 struct PhonemeTimeline {
     std::vector<TimedPhone> phones;

@@ -21,7 +21,7 @@ gtest_discover_tests(rig_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS rig)
 add_subdirectory(render)
 
 # Pipeline modules' test suites, one executable each (tests/<module>/CMakeLists.txt).
-foreach(module speech capture fit library author produce)
+foreach(module speech capture fit library author produce capi package)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -22,10 +22,11 @@ declare -A allowed=(
     [media]="rig render speech"
     [author]="rig speech fit library render media"
     [produce]="rig speech library render media"
+    [capi]="rig speech library"
 )
 # the folders every include names, and the modules they belong to
-modules="rig/vocab rig speech render capture fit library media author produce cli"
-for m in rig/vocab rig speech render capture fit library media author produce; do
+modules="rig/vocab rig speech render capture fit library media author produce capi cli"
+for m in rig/vocab rig speech render capture fit library media author produce capi; do
     files=$(sources "$m")
     [ -z "$files" ] && continue
     [ "$m" = rig ] && files=$(printf '%s\n' $files | grep -v '^rig/vocab/')
@@ -55,7 +56,7 @@ check() {  # check DESCRIPTION PATTERN FILES...
     hits=$(grep -nE "$pat" "$@" /dev/null 2>/dev/null)
     [ -n "$hits" ] && say "$what" "$hits"
 }
-all_but() { for m in rig speech render capture fit library media author produce cli; do [ "$m" = "$1" ] || sources "$m"; done; }
+all_but() { for m in rig speech render capture fit library media author produce capi cli; do [ "$m" = "$1" ] || sources "$m"; done; }
 check "rig/vocab is header-only over std, GLM (and nlohmann-json in json_io.h)" \
       '#include *[<"](OpenMesh|opencv2|dlib|ceres|CLI/)' $(sources rig/vocab)
 check "only rig/vocab/json_io.h of the vocabulary sees nlohmann-json" \

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <istream>
 #include <string>
 #include <string_view>
 
@@ -25,20 +26,28 @@ inline std::string lower_extension(const std::filesystem::path& path) {
     return to_lower_ascii(path.extension().string());
 }
 
-//! Calls `fn(line, number)` for every line of a text file (numbers from 1, the newline and a
-//! trailing '\r' removed). \throw oris::IoError "<path>: <cannot_open>" when it cannot be opened,
-//! "<path>: read failed" on a read error; whatever `fn` throws.
+//! Calls `fn(line, number)` for every line of a stream (numbers from 1, the newline and a
+//! trailing '\r' removed), as each line arrives. \throw oris::IoError "<name>: read failed" on a
+//! read error; whatever `fn` throws.
 template <class Fn>
-void for_each_line(const std::filesystem::path& path, std::string_view cannot_open, Fn&& fn) {
-    std::ifstream in(path);
-    if (!in) throw IoError(path.string() + ": " + std::string(cannot_open));
+void for_each_line(std::istream& in, std::string_view name, Fn&& fn) {
     std::string line;
     int number = 0;
     while (std::getline(in, line)) {
         if (!line.empty() && line.back() == '\r') line.pop_back();
         fn(line, ++number);
     }
-    if (in.bad()) throw IoError(path.string() + ": read failed");
+    if (in.bad()) throw IoError(std::string(name) + ": read failed");
+}
+
+//! Calls `fn(line, number)` for every line of a text file, as the stream version does.
+//! \throw oris::IoError "<path>: <cannot_open>" when it cannot be opened, "<path>: read failed"
+//! on a read error; whatever `fn` throws.
+template <class Fn>
+void for_each_line(const std::filesystem::path& path, std::string_view cannot_open, Fn&& fn) {
+    std::ifstream in(path);
+    if (!in) throw IoError(path.string() + ": " + std::string(cannot_open));
+    for_each_line(static_cast<std::istream&>(in), path.string(), std::forward<Fn>(fn));
 }
 
 }  // namespace oris

@@ -1,0 +1,124 @@
+// `oris stream` end to end: JSON-line events on stdin, one JSON line of weights per frame on
+// stdout, errors naming the input line.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/run_oris.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using oris::test::Run;
+
+const std::string kSamples = ORIS_SAMPLES_DIR;
+const std::string kFace = " --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
+                          "/makehuman/starter_library.json";
+
+fs::path work() {
+    static const fs::path p = oris::test::scratch_dir("oris_stream_cli_test");
+    return p;
+}
+
+Run stream(const std::string& events, const std::string& args = "") {
+    const auto in = work() / "events.jsonl";
+    std::ofstream(in) << events;
+    return oris::test::run_shell(std::string(ORIS_BINARY) + " stream" + kFace + " " + args + " < " + in.string(), work());
+}
+
+std::vector<nlohmann::json> lines(const std::string& out) {
+    std::vector<nlohmann::json> v;
+    std::istringstream s(out);
+    std::string l;
+    while (std::getline(s, l)) v.push_back(nlohmann::json::parse(l));
+    return v;
+}
+
+// "hello" with ends given, a smile: one line per frame at n / fps, the 15 Oculus names.
+TEST(OrisStream, WritesOneLineOfWeightsPerFrame) {
+    const std::string ev =
+        "{\"t\": 0.0, \"emotion\": \"happiness\", \"weight\": 0.5}\n"
+        "{\"t\": 0.0, \"phone\": \"sil\", \"end\": 0.1}\n"
+        "{\"t\": 0.1, \"phone\": \"HH\", \"end\": 0.18}\n"
+        "\n"
+        "{\"t\": 0.18, \"phone\": \"AA1\", \"end\": 0.4}\n"
+        "{\"t\": 0.4, \"phone\": \"L\", \"duration\": 0.1}\n"
+        "{\"t\": 0.5, \"viseme\": \"viseme_O\", \"end\": 0.7}\n";
+    const auto r = stream(ev, "--fps 50");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto f = lines(r.out);
+    ASSERT_EQ(f.size(), 35u);  // 0.7 s at 50 fps
+    for (std::size_t i = 0; i < f.size(); ++i) {
+        EXPECT_NEAR(f[i]["t"].get<double>(), static_cast<double>(i) / 50, 1e-9);
+        ASSERT_EQ(f[i]["weights"].size(), 15u);
+        double sum = 0;
+        for (const auto& [name, w] : f[i]["weights"].items()) sum += w.get<double>();
+        EXPECT_NEAR(sum, 1.0, 1e-5) << "frame " << i;  // the speech weights sum to w_V = 1
+    }
+    EXPECT_GT(f[15]["weights"]["viseme_aa"].get<double>(), 0.5);  // t = 0.3, inside AA
+    EXPECT_GT(f[31]["weights"]["viseme_O"].get<double>(), 0.5);   // t = 0.62
+}
+
+// Open phones (each until the next), the end event, contractions, DECtalk names.
+TEST(OrisStream, OpenPhonesEndEventAndContractions) {
+    const std::string ev =
+        "{\"t\": 0.0, \"phone\": \"m\"}\n"
+        "{\"t\": 0.1, \"phone\": \"aa\"}\n"
+        "{\"t\": 0.3, \"end\": true}\n";
+    const auto r = stream(ev, "--names dectalk --contractions --mode dynamics --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    // the frames, then the --json summary
+    const auto end = r.out.find("\n{\n");
+    ASSERT_NE(end, std::string::npos) << r.out;
+    const auto f = lines(r.out.substr(0, end + 1));
+    ASSERT_EQ(f.size(), 9u);  // 0.3 s at 30 fps
+    EXPECT_EQ(f[0]["weights"].size(), 62u);
+    EXPECT_EQ(f[0]["contractions"].size(), 26u);
+    EXPECT_GT(f[2]["weights"]["m"].get<double>(), 0.5);  // t = 0.067: the closure
+    const auto summary = nlohmann::json::parse(r.out.substr(end + 1));
+    EXPECT_EQ(summary["frames"], 9);
+    EXPECT_EQ(summary["events"], 3);
+}
+
+TEST(OrisStream, BadEventsNameTheLine) {
+    const auto bad_phone = stream("{\"t\": 0, \"phone\": \"sil\", \"end\": 0.1}\n\n{\"t\": 0.1, \"phone\": \"XQ\"}\n");
+    EXPECT_EQ(bad_phone.code, 1);
+    EXPECT_NE(bad_phone.err.find("stdin:3"), std::string::npos) << bad_phone.err;
+    EXPECT_NE(bad_phone.err.find("XQ"), std::string::npos) << bad_phone.err;
+    const auto not_json = stream("{\"t\": 0, \"phone\": \"sil\"}\n{t: 1}\n");
+    EXPECT_EQ(not_json.code, 1);
+    EXPECT_NE(not_json.err.find("stdin:2: not JSON"), std::string::npos) << not_json.err;
+    const auto order = stream("{\"t\": 0.5, \"phone\": \"sil\"}\n{\"t\": 0.2, \"phone\": \"aa\"}\n");
+    EXPECT_EQ(order.code, 1);
+    EXPECT_NE(order.err.find("stdin:2"), std::string::npos) << order.err;
+    EXPECT_NE(order.err.find("time order"), std::string::npos) << order.err;
+    const auto field = stream("{\"t\": 0.5, \"phone\": \"sil\", \"lenght\": 2}\n");
+    EXPECT_NE(field.err.find("stdin:1: unknown field \"lenght\""), std::string::npos) << field.err;
+    const auto emotion = stream("{\"t\": 0.5, \"emotion\": \"glee\"}\n");
+    EXPECT_NE(emotion.err.find("stdin:1"), std::string::npos) << emotion.err;
+    EXPECT_NE(emotion.err.find("glee"), std::string::npos) << emotion.err;
+    const auto weight = stream("{\"t\": 0.5, \"weights\": {\"viseme_aa\": 1.5}}\n");
+    EXPECT_NE(weight.err.find("outside [0, 1]"), std::string::npos) << weight.err;
+    const auto names = stream("", "--names arkit");
+    EXPECT_EQ(names.code, 1);
+    EXPECT_NE(names.err.find("dectalk or oculus"), std::string::npos) << names.err;
+}
+
+// Weight frames in (an OVRLipSync-style producer) come back out on the same names.
+TEST(OrisStream, WeightFramesInWeightsOut) {
+    const auto r = stream(
+        "{\"t\": 0.0, \"weights\": {\"viseme_sil\": 1}}\n"
+        "{\"t\": 0.2, \"weights\": {\"viseme_aa\": 0.8}}\n");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto f = lines(r.out);
+    ASSERT_EQ(f.size(), 7u);  // to t = 0.2, the last frame's time (final, so written)
+    EXPECT_NEAR(f[3]["weights"]["viseme_aa"].get<double>(), 0.4, 1e-6);  // t = 0.1: half way
+    EXPECT_NEAR(f[3]["weights"]["viseme_sil"].get<double>(), 0.5, 1e-6);
+}
+
+}  // namespace

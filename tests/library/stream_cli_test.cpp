@@ -85,6 +85,25 @@ TEST(OrisStream, OpenPhonesEndEventAndContractions) {
     EXPECT_EQ(summary["events"], 3);
 }
 
+// With a look-ahead the frames come out early and --stats says how far they were from final.
+TEST(OrisStream, LookAheadWritesEarlyFramesAndSaysHowFarOff) {
+    const std::string ev =
+        "{\"t\": 0.0, \"phone\": \"sil\"}\n"
+        "{\"t\": 0.1, \"phone\": \"m\"}\n"
+        "{\"t\": 0.2, \"phone\": \"aa\"}\n"
+        "{\"t\": 0.4, \"phone\": \"sil\"}\n"
+        "{\"t\": 0.6, \"end\": true}\n";
+    const auto final_only = stream(ev, "--stats");
+    ASSERT_EQ(final_only.code, 0) << final_only.err;
+    EXPECT_NE(final_only.err.find("; 0 frames written before final"), std::string::npos) << final_only.err;
+    const auto early = stream(ev, "--look-ahead 0 --stats");
+    ASSERT_EQ(early.code, 0) << early.err;
+    EXPECT_EQ(lines(early.out).size(), 18u);
+    EXPECT_EQ(early.err.find("; 0 frames written before final"), std::string::npos) << early.err;
+    EXPECT_NE(early.err.find("frames written before final, off by at most"), std::string::npos) << early.err;
+    EXPECT_EQ(stream(ev, "--look-ahead -1").code, 1);
+}
+
 TEST(OrisStream, BadEventsNameTheLine) {
     const auto bad_phone = stream("{\"t\": 0, \"phone\": \"sil\", \"end\": 0.1}\n\n{\"t\": 0.1, \"phone\": \"XQ\"}\n");
     EXPECT_EQ(bad_phone.code, 1);

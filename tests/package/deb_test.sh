@@ -14,7 +14,9 @@ depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
 grep -q 'libglm-dev' <<<"$depends"
 grep -q 'libc6' <<<"$depends"  # dpkg-shlibdeps ran
-dpkg-deb -c "$deb" | grep -q './usr/lib/.*/cmake/oris/orisConfig.cmake\|./usr/lib/cmake/oris/orisConfig.cmake'
+contents=$(dpkg-deb -c "$deb")  # (grep -q on the pipe would cut it short)
+grep -Eq '\./usr/lib/(.*/)?cmake/oris/orisConfig\.cmake' <<<"$contents"
+grep -Eq '\./usr/include/oris/oris\.h' <<<"$contents"
 root=$scratch/root
 dpkg -x "$deb" "$root"
 libdir=$(dirname "$(find "$root" -name 'liboris.so' | head -1)")

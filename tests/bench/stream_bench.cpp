@@ -3,7 +3,7 @@
 //   BM_StreamPosed/<mode>:   one streamed frame as posed vertices, target < 50 us;
 //   BM_StreamSession/<mode>[_lookahead_L]: `oris stream`'s work per frame (JSON events parsed,
 //     weights written as a JSON line; 60 fps needs 16.7 ms a frame, so the headroom is 16.7 ms /
-//     us_per_frame), with the latency of a live feed (each phone arriving at its start): how far
+//     us_per_frame), with the latency of a live feed (each phone arriving at its end): how far
 //     the events were ahead of each frame when it was written, and with a look-ahead how far the
 //     frames written early were from their final weights.
 // The stream holds the GRID sentence swwp2s repeated for 10 minutes, pulled at 60 fps in time
@@ -75,15 +75,16 @@ void BM_StreamPosed(benchmark::State& state, library::TransitionMode mode) {
     state.counters["vertices"] = static_cast<double>(posed.size());
 }
 
-// A live feed: each phone arrives at its start (open until the next one), as from a recogniser
-// reporting phones as they begin; frames are written when final, or with a look-ahead.
+// A live feed: each phone arrives when it ends, with its start and end, as from a recogniser
+// reporting each phone once it is over; frames are written when final, or with a look-ahead.
 void BM_StreamSession(benchmark::State& state, library::TransitionMode mode, double look_ahead_s) {
     const auto& face = test::face("makehuman");
     const auto lib = library::read_library(test::samples() / "makehuman" / "starter_library.json");
     std::vector<std::string> lines;
     for (const auto& p : long_speech().phones)
         lines.push_back("{\"t\": " + general(p.start_s, 10) + ", \"phone\": \"" +
-                        std::string(library::kVisemeCodes[static_cast<std::size_t>(p.code)]) + "\"}");
+                        std::string(library::kVisemeCodes[static_cast<std::size_t>(p.code)]) +
+                        "\", \"end\": " + general(p.end_s, 10) + "}");
     library::AnimateOptions o;
     o.mode = mode;
     o.fps = kPullFps;

@@ -3,25 +3,52 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "media/detail/canvas.h"
+#include "rig/vocab/errors.h"
 
 namespace oris::media {
+
+std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
+    const auto& lm = face.rig.landmarks;
+    const auto& rest = face.mesh.positions;
+    const auto& fr = face.rig.frame;
+    const double s = face.rig.face_scale_mm;
+    const glm::dvec3 eyes = 0.5 * (rest[static_cast<std::size_t>(lm[36])] + rest[static_cast<std::size_t>(lm[45])]);
+    const glm::dvec3 chin = rest[static_cast<std::size_t>(lm[8])];
+    // heights along the frame's up axis, measured from the eye line
+    const double top = kForeheadAboveEyes * s;
+    const double bottom = glm::dot(chin - eyes, fr.y) - kMarginBelowChin * s;
+    const double half = 0.5 * (top - bottom);
+    // the face's half width (cheek to cheek ~ 0.8 s) must fit too
+    const double radius = std::max(half, 0.8 * s);
+    const glm::dvec3 centre = eyes + 0.5 * (top + bottom) * fr.y + glm::dot(chin - eyes, fr.z) * 0.5 * fr.z;
+    return {centre, radius};
+}
 
 render::Image render_face(render::Renderer& renderer,
                           const rig::RiggedFace& face,
                           const std::vector<glm::dvec3>& positions,
                           render::View view,
-                          bool show_muscles) {
+                          bool show_muscles,
+                          const ExtraParts* parts) {
     render::RenderMesh rm;
     rm.positions = positions;
     rm.triangles = rig::triangulate(face.mesh);
     rm.regions.reserve(positions.size());
     for (auto r : face.rig.labels.region) rm.regions.push_back(static_cast<render::Region>(r));
+    if (parts != nullptr) {
+        const int first = static_cast<int>(rm.positions.size());
+        rm.positions.insert(rm.positions.end(), parts->positions.begin(), parts->positions.end());
+        rm.regions.insert(rm.regions.end(), parts->regions.begin(), parts->regions.end());
+        for (const auto& t : parts->triangles) rm.triangles.push_back({first + t[0], first + t[1], first + t[2]});
+    }
     // A mesh whose mouth is an open hole (no interior geometry) gets a dark backdrop disc behind
     // the lips, so the opening reads as a mouth cavity and not as a view through the head.
     const bool has_interior = std::any_of(face.rig.labels.region.begin(), face.rig.labels.region.end(),
-                                          [](unsigned char r) { return r == 2; });
+                                          [](unsigned char r) { return r == 2; }) ||
+                              parts != nullptr;
     if (!has_interior) {
         const auto& oo = face.rig.orbicularis;
         const auto& fr = face.rig.frame;
@@ -42,12 +69,7 @@ render::Image render_face(render::Renderer& renderer,
     }
     render::RenderOptions opt;
     opt.view = view;
-    const auto& lm = face.rig.landmarks;
-    const auto& rest = face.mesh.positions;
-    const glm::dvec3 eyes = 0.5 * (rest[static_cast<std::size_t>(lm[36])] + rest[static_cast<std::size_t>(lm[45])]);
-    const glm::dvec3 chin = rest[static_cast<std::size_t>(lm[8])];
-    opt.target = 0.5 * (eyes + chin);
-    opt.radius = 0.95 * face.rig.face_scale_mm;
+    std::tie(opt.target, opt.radius) = face_framing(face);
     if (show_muscles) {
         for (const auto& m : face.rig.linear) {
             const bool mouth = m.lip_side != rig::LipSide::Upper || m.name.rfind("levator", 0) == 0;
@@ -115,6 +137,74 @@ render::Image contact_sheet(const std::vector<render::Image>& images, int column
                         &sheet.rgb[(static_cast<std::size_t>(oy + y) * sheet.width + ox) * 3]);
     }
     return sheet;
+}
+
+namespace {
+
+constexpr int kSheetGap = 4;
+
+// Caption type size for a cell `width` pixels wide: legible on a 96-pixel tile, not shouting
+// on a 480-pixel one.
+double caption_font_px(int width) { return std::clamp(0.075 * width, 10.0, 20.0); }
+
+}  // namespace
+
+int caption_strip_height(int width) {
+    return static_cast<int>(std::lround(2.7 * caption_font_px(width)));
+}
+
+std::array<int, 2> labelled_cell_origin(int index, int columns, int width, int height) {
+    const int cell_h = height + caption_strip_height(width);
+    return {kSheetGap + (index % columns) * (width + kSheetGap), kSheetGap + (index / columns) * (cell_h + kSheetGap)};
+}
+
+render::Image labelled_sheet(const std::vector<SheetCell>& cells, int columns) {
+    if (columns < 1) throw InvalidInput("contact sheet: columns = " + std::to_string(columns) + ", expected >= 1");
+    if (cells.empty()) return {};
+    const int w = cells[0].image.width, h = cells[0].image.height;
+    for (std::size_t i = 0; i < cells.size(); ++i)
+        if (cells[i].image.width != w || cells[i].image.height != h)
+            throw InvalidInput("contact sheet: cell " + std::to_string(i) + " is " + std::to_string(cells[i].image.width) +
+                               "x" + std::to_string(cells[i].image.height) + ", cell 0 is " + std::to_string(w) + "x" +
+                               std::to_string(h));
+    const int strip = caption_strip_height(w);
+    const int n = static_cast<int>(cells.size());
+    columns = std::min(columns, n);
+    const int rows = (n + columns - 1) / columns;
+    const int sheet_w = columns * w + (columns + 1) * kSheetGap;
+    const int sheet_h = rows * (h + strip) + (rows + 1) * kSheetGap;
+    detail::Canvas canvas(sheet_w, sheet_h, 235.0 / 255.0);
+    render::Image pasted = canvas.image();
+    for (int i = 0; i < n; ++i) {
+        const auto [ox, oy] = labelled_cell_origin(i, columns, w, h);
+        for (int y = 0; y < h; ++y)
+            std::copy_n(&cells[static_cast<std::size_t>(i)].image.rgb[static_cast<std::size_t>(y) * w * 3], w * 3,
+                        &pasted.rgb[(static_cast<std::size_t>(oy + y) * sheet_w + ox) * 3]);
+    }
+    detail::Canvas out(pasted);
+    cairo_t* cr = out.cr();
+    const double f = caption_font_px(w);
+    for (int i = 0; i < n; ++i) {
+        const auto [ox, oy] = labelled_cell_origin(i, columns, w, h);
+        const double top = oy + h;
+        cairo_rectangle(cr, ox, top, w, strip);
+        cairo_set_source_rgb(cr, kCaptionStripRgb[0] / 255.0, kCaptionStripRgb[1] / 255.0, kCaptionStripRgb[2] / 255.0);
+        cairo_fill(cr);
+        // each line shrunk to the cell's width, less a margin
+        auto line = [&](const std::string& text, double size, bool bold, double baseline, double grey) {
+            if (text.empty()) return;
+            out.font(size, bold);
+            const double room = w - 0.6 * f;
+            const double tw = out.text_width(text);
+            if (tw > room) out.font(size * room / tw, bold);
+            cairo_set_source_rgb(cr, grey, grey, grey);
+            out.text(ox + 0.5 * w, baseline, text, 0.5);
+        };
+        const auto& c = cells[static_cast<std::size_t>(i)];
+        line(c.title, f, true, top + 1.15 * f, 1.0);
+        line(c.detail, 0.85 * f, false, top + 2.3 * f, 0.78);
+    }
+    return out.image();
 }
 
 }  // namespace oris::media

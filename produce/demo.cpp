@@ -2,6 +2,8 @@
 
 #include "library/starter.h"
 #include "media/face_image.h"
+#include "produce/pose.h"
+#include "rig/vocab/format.h"
 #include "rig/deform.h"
 #include "rig/landmarks.h"
 #include "rig/place.h"
@@ -59,7 +61,7 @@ DemoFace demo_face(const BundledFace& f,
         ++written;
     }
     // 3. Every actuator alone at full contraction, and a contact sheet of them.
-    std::vector<render::Image> tiles;
+    std::vector<media::SheetCell> cells;
     for (int id = 0; id < kActuatorCount; ++id) {
         Activations a;
         a[id] = face.rig.clamp(id)[1];
@@ -67,23 +69,23 @@ DemoFace demo_face(const BundledFace& f,
         auto img = media::render_face(renderer, face, posed, render::View::Front, false);
         const std::string actuator(kActuatorNames[static_cast<std::size_t>(id)]);
         render::write_png(fout / ("muscle_" + actuator + ".png"), img);
-        tiles.push_back(std::move(img));
+        cells.push_back({std::move(img), actuator, "contraction " + fixed(a[id], 2)});
         report.lips_at_full_contraction.emplace_back(
             actuator, rig::measure_lips_full(face.rig, posed, face.mesh.positions));
     }
     report.sheet = fout / "muscles_contact_sheet.png";
-    render::write_png(report.sheet, media::contact_sheet(tiles, 7));
+    render::write_png(report.sheet, media::labelled_sheet(cells, 7));
     ++written;
-    // 4. The six emotions of the face's hand-authored starter library (issue 4).
-    std::vector<render::Image> emotion_tiles;
+    // 4. The six emotions and the 56 visemes of the face's hand-authored starter library.
     const auto starter = library::starter_library(deformer);
-    for (const auto& e : starter.emotions)
-        emotion_tiles.push_back(media::render_face(
-            renderer, face, deformer.pose(e.contractions), render::View::Front, false));
+    const int tile = renderer.width();
     // rows: sadness fear contempt / surprise happiness anger
-    render::write_png(fout / "emotions_contact_sheet.png", media::contact_sheet(emotion_tiles, 3));
-    ++written;
-    report.outputs = written + tiles.size();
+    render::write_png(fout / "emotions_contact_sheet.png",
+                      library_sheet(starter, face, SheetContent::Emotions, {}, tile, 3).image);
+    render::write_png(fout / "visemes_contact_sheet.png",
+                      library_sheet(starter, face, SheetContent::Visemes, {}, tile / 2, 8).image);
+    written += 2;
+    report.outputs = written + cells.size();
     return report;
 }
 
@@ -91,7 +93,7 @@ DemoFace demo_face(const BundledFace& f,
 
 DemoReport run_demo(const fs::path& samples, const fs::path& out, int size) {
     fs::create_directories(out);
-    render::Renderer renderer(size, size);
+    render::Renderer renderer(size, size, render::kStillSamples);
     DemoReport report;
     for (const auto& f : kFaces) report.faces.push_back(demo_face(f, samples, out, renderer));
     return report;

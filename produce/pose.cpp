@@ -6,7 +6,9 @@
 #include "media/face_image.h"
 #include "rig/deform.h"
 #include "rig/mesh.h"
+#include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
+#include "speech/phone_table.h"
 
 namespace oris::produce {
 
@@ -23,7 +25,7 @@ rig::LipMeasurement write_pose(const rig::RiggedFace& face,
     const rig::Deformer deformer(face.rig, face.mesh);
     const auto posed = deformer.pose(a);
     if (lower_extension(out) == ".png") {
-        render::Renderer renderer(image.width, image.height);
+        render::Renderer renderer(image.width, image.height, render::kStillSamples);
         render::write_png(
             out, media::render_face(renderer, face, posed, image.view, image.show_muscles));
     } else {
@@ -37,6 +39,12 @@ rig::LipMeasurement measure_pose(const rig::RiggedFace& face, const Activations&
     return rig::measure_lips_full(face.rig, deformer.pose(a), face.mesh.positions);
 }
 
+std::string viseme_example(int code) {
+    std::string word(speech::kPhoneTable[static_cast<std::size_t>(code)].example);
+    std::erase(word, '*');  // the table marks examples oris chose; a caption needs only the word
+    return code == 0 ? word : "as in \"" + word + "\"";
+}
+
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,
@@ -44,25 +52,25 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            int tile_size,
                            int columns) {
     const rig::Deformer deformer(face.rig, face.mesh);
-    render::Renderer renderer(tile_size, tile_size);
-    std::vector<render::Image> tiles;
+    render::Renderer renderer(tile_size, tile_size, render::kStillSamples);
+    std::vector<media::SheetCell> cells;
     std::vector<glm::dvec3> posed;
-    auto tile = [&](const Activations& a, std::string_view label) {
+    auto cell = [&](const Activations& a, std::string title, std::string detail) {
         deformer.pose(a, posed);
-        tiles.push_back(media::render_face(renderer, face, posed, render::View::Front, false));
-        media::label_image(tiles.back(), std::string(label));
+        cells.push_back({media::render_face(renderer, face, posed, render::View::Front, false),
+                         std::move(title), std::move(detail)});
     };
     if (content == SheetContent::Visemes) {
         for (int v = 0; v < library::kVisemeCount; ++v)
-            tile(library::posture(lib, face.rig, v, mood, 1.0),
-                 library::kVisemeCodes[static_cast<std::size_t>(v)]);
+            cell(library::posture(lib, face.rig, v, mood, 1.0),
+                 std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]), viseme_example(v));
     } else {
         for (int e = 0; e < library::kEmotionCount; ++e)
-            tile(lib.emotions[static_cast<std::size_t>(e)].contractions,
-                 library::kEmotionNames[static_cast<std::size_t>(e)]);
+            cell(lib.emotions[static_cast<std::size_t>(e)].contractions,
+                 std::string(library::kEmotionNames[static_cast<std::size_t>(e)]), "weight " + fixed(1.0, 1));
         columns = std::min(columns, 3);
     }
-    return {media::contact_sheet(tiles, columns), tiles.size()};
+    return {media::labelled_sheet(cells, columns), cells.size()};
 }
 
 }  // namespace oris::produce

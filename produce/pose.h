@@ -40,9 +40,13 @@ struct LibrarySheet {
     std::size_t tiles = 0;
 };
 
+//! The caption detail of a viseme: `as in "beat"` (the phone table's example word), "silence".
+std::string viseme_example(int code);
+
 //! Every viseme of `lib` (blended with `mood`) or every emotion, one front-view tile of
-//! tile_size pixels each labelled with its DECtalk code or emotion name, `columns` per row
-//! (emotions: at most three, so that the six make two rows).
+//! tile_size pixels each with its caption strip (media::labelled_sheet): the DECtalk code and
+//! its example word, or the emotion and its weight; `columns` per row (emotions: at most three,
+//! so that the six make two rows).
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,

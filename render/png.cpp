@@ -60,4 +60,26 @@ void write_png(const std::filesystem::path& path, const Image& image) {
         true);
 }
 
+Image read_png(const std::filesystem::path& path) {
+    png_image png{};
+    png.version = PNG_IMAGE_VERSION;
+    if (png_image_begin_read_from_file(&png, path.c_str()) == 0) {
+        const std::string message = png.message;
+        png_image_free(&png);
+        throw IoError(path.string() + ": cannot read as PNG: " + message);
+    }
+    png.format = PNG_FORMAT_RGB;
+    Image image;
+    image.width = static_cast<int>(png.width);
+    image.height = static_cast<int>(png.height);
+    image.rgb.resize(PNG_IMAGE_SIZE(png));
+    const png_color black{0, 0, 0};
+    if (png_image_finish_read(&png, &black, image.rgb.data(), 0, nullptr) == 0) {
+        const std::string message = png.message;
+        png_image_free(&png);
+        throw IoError(path.string() + ": PNG decoding failed: " + message);
+    }
+    return image;
+}
+
 }  // namespace oris::render

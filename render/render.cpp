@@ -48,17 +48,21 @@ using detail::GlApi;
 constexpr double kFramingMargin = 1.06;    // the framed sphere keeps a thin border around it
 constexpr double kThreeQuarterYaw = 45.0;  // degrees from the front toward the subject's right
 constexpr double kThreeQuarterPitch = 12.0;  // degrees above the horizontal
-// Multisampling is off unless ORIS_RENDER_MSAA asks for it: on llvmpipe (2 cores, 640x480,
-// 10k triangles) 4x MSAA costs ~10 ms a frame, 165 -> 62 frames/s, which leaves an animation no
-// headroom. Stills that want smooth silhouettes can set ORIS_RENDER_MSAA=4.
+// Animation renderers (kSamplesFromEnvironment) multisample only when ORIS_RENDER_MSAA asks: on
+// llvmpipe (2 cores, 640x480, 10k triangles) 4x MSAA costs ~10 ms a frame, 165 -> 62 frames/s,
+// which leaves an animation no headroom. Stills ask for kStillSamples themselves.
 constexpr const char* kSamplesVariable = "ORIS_RENDER_MSAA";
 
 // Albedos in sRGB, indexed by Region. The shader lights in linear space.
-constexpr std::array<glm::vec3, 4> kRegionAlbedo{
+constexpr std::array<glm::vec3, kRegionCount> kRegionAlbedo{
     glm::vec3{0.87f, 0.67f, 0.56f},  // Skin
     glm::vec3{0.74f, 0.23f, 0.26f},  // Lip
     glm::vec3{0.13f, 0.045f, 0.04f}, // Interior: almost black red-brown
     glm::vec3{0.93f, 0.92f, 0.88f},  // Eye: off-white
+    glm::vec3{0.92f, 0.89f, 0.80f},  // Teeth: ivory
+    glm::vec3{0.80f, 0.40f, 0.42f},  // Gum: pink
+    glm::vec3{0.78f, 0.36f, 0.38f},  // Tongue: red-pink
+    glm::vec3{0.28f, 0.20f, 0.13f},  // Iris: brown
 };
 
 // ---- error reporting -------------------------------------------------------------------------
@@ -332,7 +336,7 @@ layout(location = 1) in vec3 a_normal;
 layout(location = 2) in uint a_region;
 uniform mat4 u_view;
 uniform mat4 u_projection;
-uniform vec3 u_albedo[4];  // linear
+uniform vec3 u_albedo[8];  // linear
 out vec3 v_position;       // view space
 out vec3 v_normal;         // view space
 out vec3 v_albedo;
@@ -340,7 +344,7 @@ void main() {
     vec4 p = u_view * vec4(a_position, 1.0);
     v_position = p.xyz;
     v_normal = mat3(u_view) * a_normal;  // the view is rigid, so no inverse transpose
-    v_albedo = u_albedo[min(a_region, 3u)];
+    v_albedo = u_albedo[min(a_region, 7u)];
     gl_Position = u_projection * p;
 }
 )";
@@ -350,7 +354,11 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_albedo;
 out vec4 o_colour;
-const vec3 kLight = normalize(vec3(-0.4, 0.55, 1.0));  // view space: upper left of the camera
+// view space. The key light stands high (about 40 degrees above the camera) and to the left,
+// so that brow raises, frowns and cheek raises cast graded shading instead of facing the light
+// flat; a weak fill from the lower right keeps the shadow side readable.
+const vec3 kLight = normalize(vec3(-0.45, 0.85, 1.0));
+const vec3 kFill = normalize(vec3(0.7, -0.1, 1.0));
 void main() {
     vec3 v = normalize(-v_position);
     float len = length(v_normal);
@@ -358,10 +366,11 @@ void main() {
     // Two-sided: the mouth interior and lip backs are seen from behind their outward normals.
     if (dot(n, v) < 0.0) n = -n;
     float diffuse = max(dot(n, kLight), 0.0);
-    float ambient = 0.16 + 0.06 * n.y;  // a faint sky/ground split keeps shadows from going flat
+    float fill = max(dot(n, kFill), 0.0);
+    float ambient = 0.12 + 0.06 * n.y;  // a faint sky/ground split keeps shadows from going flat
     vec3 h = normalize(kLight + v);
-    float specular = 0.10 * pow(max(dot(n, h), 0.0), 24.0);
-    vec3 linear = v_albedo * (ambient + 0.84 * diffuse) + vec3(specular);
+    float specular = 0.12 * pow(max(dot(n, h), 0.0), 28.0);
+    vec3 linear = v_albedo * (ambient + 0.80 * diffuse + 0.22 * fill) + vec3(specular);
     o_colour = vec4(pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }
 )";
@@ -637,7 +646,7 @@ void validate(const RenderMesh& mesh, const RenderOptions& options) {
         throw InvalidInput("RenderMesh.regions: has " + std::to_string(mesh.regions.size()) +
                            " entries, expected 0 or one per position (" + std::to_string(n) + ")");
     for (std::size_t i = 0; i < mesh.regions.size(); ++i)
-        if (static_cast<unsigned>(mesh.regions[i]) > static_cast<unsigned>(Region::Eye))
+        if (static_cast<unsigned>(mesh.regions[i]) >= static_cast<unsigned>(kRegionCount))
             throw InvalidInput("RenderMesh.regions[" + std::to_string(i) + "] = " +
                                std::to_string(static_cast<unsigned>(mesh.regions[i])) +
                                " is not a Region");
@@ -676,7 +685,7 @@ View parse_view(const std::string& name) {
 }
 
 struct Renderer::Impl {
-    Impl(int w, int h);
+    Impl(int w, int h, int requested);
     void create_framebuffers();
     void create_pipelines();
     void upload_mesh(const RenderMesh& mesh);
@@ -705,7 +714,7 @@ struct Renderer::Impl {
     std::vector<std::uint8_t> rgba;
 };
 
-Renderer::Impl::Impl(int w, int h) : width(w), height(h) {
+Renderer::Impl::Impl(int w, int h, int requested) : width(w), height(h) {
     if (w <= 0 || h <= 0)
         throw InvalidInput("Renderer: size " + std::to_string(w) + "x" + std::to_string(h) +
                            " must be positive");
@@ -717,6 +726,10 @@ Renderer::Impl::Impl(int w, int h) : width(w), height(h) {
         major * 10 + minor < 33)
         throw std::runtime_error(std::string("OpenGL: need 3.3 core, context reports ") +
                                  (version ? version : "no GL_VERSION"));
+    if (requested < 0 && requested != kSamplesFromEnvironment)
+        throw InvalidInput("Renderer: samples = " + std::to_string(requested) +
+                           ": expected 0 or more, or kSamplesFromEnvironment");
+    samples = requested == kSamplesFromEnvironment ? requested_samples() : requested;
     create_framebuffers();
     create_pipelines();
     check_gl(gl, "renderer setup");
@@ -731,7 +744,7 @@ void Renderer::Impl::create_framebuffers() {
         throw std::runtime_error("OpenGL: " + std::to_string(width) + "x" +
                                  std::to_string(height) + " exceeds GL_MAX_RENDERBUFFER_SIZE " +
                                  std::to_string(max_size));
-    samples = std::min(requested_samples(), static_cast<int>(max_samples));
+    samples = std::min(samples, static_cast<int>(max_samples));
     if (samples == 1) samples = 0;  // one sample is plain rendering; skip the resolve blit
 
     auto storage = [&](GLenum format) {
@@ -777,10 +790,10 @@ void Renderer::Impl::create_pipelines() {
     gl.UseProgram(mesh_program);
     u_view = uniform(gl, mesh_program, "u_view");
     u_projection = uniform(gl, mesh_program, "u_projection");
-    std::array<glm::vec3, 4> linear{};
+    std::array<glm::vec3, kRegionCount> linear{};
     for (std::size_t i = 0; i < linear.size(); ++i)
         linear[i] = glm::pow(kRegionAlbedo[i], glm::vec3(2.2f));
-    gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), 4, glm::value_ptr(linear[0]));
+    gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), kRegionCount, glm::value_ptr(linear[0]));
     gl.UseProgram(overlay_program);
     gl.Uniform2f(uniform(gl, overlay_program, "u_viewport"), static_cast<float>(width),
                  static_cast<float>(height));
@@ -895,13 +908,13 @@ Image Renderer::Impl::draw(const RenderMesh& mesh, const RenderOptions& options)
         gl.Enable(GL_DEPTH_TEST);
         gl.DepthFunc(GL_LESS);
         gl.UseProgram(mesh_program);
-        std::array<glm::vec3, 4> linear{};  // albedos in linear space; the lip's is an option
+        std::array<glm::vec3, kRegionCount> linear{};  // albedos in linear space; the lip's is an option
         for (std::size_t i = 0; i < linear.size(); ++i)
             linear[i] = glm::pow(i == static_cast<std::size_t>(Region::Lip)
                                      ? glm::clamp(options.lip_rgb, glm::vec3(0.0f), glm::vec3(1.0f))
                                      : kRegionAlbedo[i],
                                  glm::vec3(2.2f));
-        gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), 4, glm::value_ptr(linear[0]));
+        gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), kRegionCount, glm::value_ptr(linear[0]));
         const glm::mat4 view(camera.view), projection(camera.projection);
         gl.UniformMatrix4fv(u_view, 1, GL_FALSE, glm::value_ptr(view));
         gl.UniformMatrix4fv(u_projection, 1, GL_FALSE, glm::value_ptr(projection));
@@ -955,7 +968,8 @@ Image Renderer::Impl::draw(const RenderMesh& mesh, const RenderOptions& options)
     return image;
 }
 
-Renderer::Renderer(int width, int height) : impl_(std::make_unique<Impl>(width, height)) {}
+Renderer::Renderer(int width, int height, int samples)
+    : impl_(std::make_unique<Impl>(width, height, samples)) {}
 
 Renderer::~Renderer() = default;
 
@@ -966,5 +980,6 @@ Image Renderer::render(const RenderMesh& mesh, const RenderOptions& options) {
 
 int Renderer::width() const { return impl_->width; }
 int Renderer::height() const { return impl_->height; }
+int Renderer::samples() const { return impl_->samples; }
 
 }  // namespace oris::render

@@ -16,8 +16,25 @@
 
 namespace oris::render {
 
-//! What a vertex is, for colouring.
-enum class Region : std::uint8_t { Skin = 0, Lip = 1, Interior = 2, Eye = 3 };
+//! What a vertex is, for colouring. Teeth, gums, tongue and the iris belong to the mouth and eye
+//! parts placed on a face (rig/mouth_parts.h); Eye is the sclera (or a mesh's filled eye).
+enum class Region : std::uint8_t {
+    Skin = 0,
+    Lip = 1,
+    Interior = 2,
+    Eye = 3,
+    Teeth = 4,
+    Gum = 5,
+    Tongue = 6,
+    Iris = 7,
+};
+inline constexpr int kRegionCount = 8;
+
+//! Multisample count of stills (`oris pose`, pictures, contact sheets): smooth silhouettes.
+inline constexpr int kStillSamples = 4;
+//! Renderer's sample count taken from the ORIS_RENDER_MSAA environment variable (default 0):
+//! animation frames, where 4x multisampling costs a third of the frame rate on llvmpipe.
+inline constexpr int kSamplesFromEnvironment = -1;
 
 //! A triangle mesh in millimetres, right-handed, +y up, +z out of the face, +x to the subject's left.
 struct RenderMesh {
@@ -64,8 +81,10 @@ struct Image {
 //! Not thread-safe; one renderer per thread.
 class Renderer {
 public:
+    //! `samples`: multisample count (0 or 1 = none, kStillSamples for stills), or
+    //! kSamplesFromEnvironment. It is capped at what the driver offers.
     //! \throw std::runtime_error when no EGL device/context can be made (message says why).
-    Renderer(int width, int height);
+    Renderer(int width, int height, int samples = kSamplesFromEnvironment);
     ~Renderer();
     Renderer(const Renderer&) = delete;
     Renderer& operator=(const Renderer&) = delete;
@@ -76,6 +95,8 @@ public:
 
     int width() const;
     int height() const;
+    //! The multisample count in use (0: none).
+    int samples() const;
 
 private:
     struct Impl;
@@ -89,5 +110,9 @@ std::vector<std::uint8_t> encode_png(const Image& image);
 
 //! Writes a PNG atomically. \throw oris::IoError naming the path.
 void write_png(const std::filesystem::path& path, const Image& image);
+
+//! Reads a PNG file as 8-bit RGB (any PNG colour type is converted; alpha is dropped onto black).
+//! \throw oris::IoError naming the path when it cannot be read or decoded.
+Image read_png(const std::filesystem::path& path);
 
 }  // namespace oris::render

@@ -1,5 +1,6 @@
-// Pictures: the lip plot has the requested size and shows its curves; library sheet tiles carry
-// their labels (the label corner differs from an unlabelled render, the rest does not).
+// Pictures: the lip plot has the requested size and shows its curves; library sheet cells carry
+// their caption strips (the pictures are the unlabelled renders; the strip under each has text),
+// and so does every contact sheet PNG the demo writes, read back from disk.
 
 #include <gtest/gtest.h>
 
@@ -8,19 +9,17 @@
 #include "library/posture.h"
 #include "media/face_image.h"
 #include "media/plot.h"
+#include "produce/demo.h"
 #include "produce/pose.h"
 #include "produce_support.h"
+#include "support/faces.h"
 #include "rig/deform.h"
 
 namespace oris::produce {
 namespace {
 
-//! A labelled corner changes at least this many pixels (a one-character label at 96 px).
-constexpr int kMinLabelPixels = 40;
 //! Share of a plot's pixels that are not background: axes, grid, text and curves.
 constexpr double kMinInkShare = 0.02;
-//! The label plate stays within this many pixels of a tile's top edge at 96 px.
-constexpr int kLabelBand = 32;
 
 std::array<std::uint8_t, 3> pixel(const render::Image& img, int x, int y) {
     const auto* p = &img.rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(img.width) +
@@ -60,6 +59,34 @@ TEST(Plot, HasTheRequestedSizeAndShowsItsCurves) {
     }
 }
 
+// A caption strip is drawn: most of its pixels are the strip colour, and its text inks at least
+// this many of them (lighter than the strip by kInkStep in every channel; "_" over "silence" on
+// a 48-pixel cell, the smallest caption, inks ~25).
+constexpr int kMinCaptionTextPixels = 12;
+constexpr int kInkStep = 60;
+constexpr double kMinStripShare = 0.5;
+
+//! Checks the caption strip under every cell of a labelled sheet read back from disk or memory.
+void expect_caption_strips(const render::Image& sheet, int cells, int columns, int tile_w, int tile_h,
+                           const std::string& what) {
+    const int strip = media::caption_strip_height(tile_w);
+    for (int i = 0; i < cells; ++i) {
+        const auto [ox, oy] = media::labelled_cell_origin(i, columns, tile_w, tile_h);
+        ASSERT_LE(oy + tile_h + strip, sheet.height) << what << " cell " << i;
+        int strip_colour = 0, bright = 0;
+        for (int y = oy + tile_h; y < oy + tile_h + strip; ++y)
+            for (int x = ox; x < ox + tile_w; ++x) {
+                const auto p = pixel(sheet, x, y);
+                if (p == media::kCaptionStripRgb) ++strip_colour;
+                bool ink = true;
+                for (int c = 0; c < 3; ++c) ink = ink && p[c] >= media::kCaptionStripRgb[c] + kInkStep;
+                if (ink) ++bright;
+            }
+        EXPECT_GT(strip_colour, kMinStripShare * strip * tile_w) << what << " cell " << i << ": no caption strip";
+        EXPECT_GE(bright, kMinCaptionTextPixels) << what << " cell " << i << ": the caption has no text";
+    }
+}
+
 TEST(LibrarySheet, TilesAreLabelled) {
     const auto& face = test::makehuman_face();
     const auto& lib = test::makehuman_library();
@@ -67,25 +94,24 @@ TEST(LibrarySheet, TilesAreLabelled) {
     const auto sheet = library_sheet(lib, face, SheetContent::Visemes, {}, kTile, kColumns);
     ASSERT_EQ(sheet.tiles, static_cast<std::size_t>(library::kVisemeCount));
     const int rows = (library::kVisemeCount + kColumns - 1) / kColumns;
+    const int strip = media::caption_strip_height(kTile);
     ASSERT_EQ(sheet.image.width, kColumns * kTile + (kColumns + 1) * kGap);
-    ASSERT_EQ(sheet.image.height, rows * kTile + (rows + 1) * kGap);
-    // the same tiles unlabelled: viseme 0 (top left) and viseme 9 "ah" (second row, second tile)
+    ASSERT_EQ(sheet.image.height, rows * (kTile + strip) + (rows + 1) * kGap);
+    // the pictures are the unlabelled renders: viseme 0 (top left) and viseme 9 "ah"
     const rig::Deformer deformer(face.rig, face.mesh);
-    render::Renderer renderer(kTile, kTile);
+    render::Renderer renderer(kTile, kTile, render::kStillSamples);
     for (const int v : {0, 9}) {
         const auto plain = media::render_face(
             renderer, face, deformer.pose(library::posture(lib, face.rig, v, {}, 1.0)),
             render::View::Front, false);
-        const int ox = kGap + (v % kColumns) * (kTile + kGap),
-                  oy = kGap + (v / kColumns) * (kTile + kGap);
-        int in_band = 0, outside = 0;
+        const auto [ox, oy] = media::labelled_cell_origin(v, kColumns, kTile, kTile);
+        int differ = 0;
         for (int y = 0; y < kTile; ++y)
             for (int x = 0; x < kTile; ++x)
-                if (pixel(sheet.image, ox + x, oy + y) != pixel(plain, x, y))
-                    ++(y < kLabelBand && x < kTile / 2 + kLabelBand ? in_band : outside);
-        EXPECT_GE(in_band, kMinLabelPixels) << "viseme " << v << " has no label";
-        EXPECT_EQ(outside, 0) << "viseme " << v << ": the label spills over the face";
+                if (pixel(sheet.image, ox + x, oy + y) != pixel(plain, x, y)) ++differ;
+        EXPECT_EQ(differ, 0) << "viseme " << v << ": the label spills over the face";
     }
+    expect_caption_strips(sheet.image, library::kVisemeCount, kColumns, kTile, kTile, "visemes");
 }
 
 TEST(LibrarySheet, EmotionsMakeTwoRowsOfThree) {
@@ -96,8 +122,35 @@ TEST(LibrarySheet, EmotionsMakeTwoRowsOfThree) {
                                      64,
                                      8);
     EXPECT_EQ(sheet.tiles, static_cast<std::size_t>(library::kEmotionCount));
+    const int strip = media::caption_strip_height(64);
     EXPECT_EQ(sheet.image.width, 3 * 64 + 4 * 4);
-    EXPECT_EQ(sheet.image.height, 2 * 64 + 3 * 4);
+    EXPECT_EQ(sheet.image.height, 2 * (64 + strip) + 3 * 4);
+}
+
+TEST(LibrarySheet, CaptionsNameTheVisemeWithItsExampleWord) {
+    EXPECT_EQ(viseme_example(0), "silence");
+    EXPECT_EQ(viseme_example(1), "as in \"beat\"");
+    EXPECT_EQ(viseme_example(23), "as in \"poor\"") << "the table's * marker is not shown";
+}
+
+// The demo's contact sheet files, read back as PNGs: every cell of the muscle, emotion and
+// viseme sheets has its caption strip with text in it.
+TEST(DemoSheets, EveryContactSheetPngHasItsLabelStrips) {
+    const auto out = std::filesystem::temp_directory_path() / "oris_produce_demo_sheets";
+    std::filesystem::remove_all(out);
+    constexpr int kSize = 96;
+    const auto report = run_demo(test::samples(), out, kSize);
+    ASSERT_FALSE(report.faces.empty());
+    for (const auto& f : report.faces) {
+        const auto dir = out / f.name;
+        expect_caption_strips(render::read_png(dir / "muscles_contact_sheet.png"), kActuatorCount, 7, kSize, kSize,
+                              f.name + " muscles");
+        expect_caption_strips(render::read_png(dir / "emotions_contact_sheet.png"), library::kEmotionCount, 3, kSize,
+                              kSize, f.name + " emotions");
+        expect_caption_strips(render::read_png(dir / "visemes_contact_sheet.png"), library::kVisemeCount, 8,
+                              kSize / 2, kSize / 2, f.name + " visemes");
+    }
+    std::filesystem::remove_all(out);
 }
 
 }  // namespace

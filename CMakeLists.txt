@@ -66,6 +66,7 @@ oris_add_module(rig
     rig/place.cpp
     rig/deform.cpp
     rig/measure.cpp
+    rig/mouth_parts.cpp
   PUBLIC OpenMeshCore
   PRIVATE nlohmann_json::nlohmann_json)
 # GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's Property.hh when inlined here.

@@ -8,6 +8,7 @@ oris_add_module(library
     animate.cpp
     posture.cpp
     check.cpp
+    tongue.cpp
   PUBLIC oris::rig oris::speech
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(oris_library PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

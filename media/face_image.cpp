@@ -10,6 +10,24 @@
 
 namespace oris::media {
 
+ExtraParts extra_parts(const rig::MouthParts& parts, const std::vector<glm::dvec3>& posed) {
+    ExtraParts e;
+    e.positions = posed;
+    e.triangles = parts.triangles;
+    e.regions.reserve(parts.kind.size());
+    for (const auto k : parts.kind) {
+        switch (k) {
+        case rig::PartKind::UpperTeeth:
+        case rig::PartKind::LowerTeeth: e.regions.push_back(render::Region::Teeth); break;
+        case rig::PartKind::UpperGum: e.regions.push_back(render::Region::Gum); break;
+        case rig::PartKind::LowerMouth: e.regions.push_back(render::Region::Tongue); break;
+        case rig::PartKind::Sclera: e.regions.push_back(render::Region::Eye); break;
+        case rig::PartKind::Iris: e.regions.push_back(render::Region::Iris); break;
+        }
+    }
+    return e;
+}
+
 std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
     const auto& lm = face.rig.landmarks;
     const auto& rest = face.mesh.positions;
@@ -38,7 +56,19 @@ render::Image render_face(render::Renderer& renderer,
     rm.triangles = rig::triangulate(face.mesh);
     rm.regions.reserve(positions.size());
     for (auto r : face.rig.labels.region) rm.regions.push_back(static_cast<render::Region>(r));
+    double backdrop_depth = 0.14 * face.rig.face_scale_mm;  // behind the lip centre, mm
     if (parts != nullptr) {
+        // the parts replace a modelled mouth cavity (its wedges would stand in front of the
+        // teeth); the backdrop disc goes behind the tongue instead
+        const auto& region = face.rig.labels.region;
+        std::erase_if(rm.triangles, [&](const std::array<int, 3>& t) {
+            return region[static_cast<std::size_t>(t[0])] == 2 && region[static_cast<std::size_t>(t[1])] == 2 &&
+                   region[static_cast<std::size_t>(t[2])] == 2;
+        });
+        for (std::size_t i = 0; i < parts->positions.size(); ++i)
+            if (parts->regions[i] == render::Region::Tongue || parts->regions[i] == render::Region::Gum)
+                backdrop_depth = std::max(backdrop_depth, glm::dot(face.rig.orbicularis.centre - parts->positions[i],
+                                                                   face.rig.frame.z) + 1.0);
         const int first = static_cast<int>(rm.positions.size());
         rm.positions.insert(rm.positions.end(), parts->positions.begin(), parts->positions.end());
         rm.regions.insert(rm.regions.end(), parts->regions.begin(), parts->regions.end());
@@ -47,13 +77,12 @@ render::Image render_face(render::Renderer& renderer,
     // A mesh whose mouth is an open hole (no interior geometry) gets a dark backdrop disc behind
     // the lips, so the opening reads as a mouth cavity and not as a view through the head.
     const bool has_interior = std::any_of(face.rig.labels.region.begin(), face.rig.labels.region.end(),
-                                          [](unsigned char r) { return r == 2; }) ||
-                              parts != nullptr;
+                                          [](unsigned char r) { return r == 2; }) &&
+                              parts == nullptr;
     if (!has_interior) {
         const auto& oo = face.rig.orbicularis;
         const auto& fr = face.rig.frame;
-        const double s = face.rig.face_scale_mm;
-        const glm::dvec3 c = oo.centre - 0.14 * s * fr.z - 0.3 * oo.semi_axes.y * fr.y;
+        const glm::dvec3 c = oo.centre - backdrop_depth * fr.z - 0.3 * oo.semi_axes.y * fr.y;
         const int first = static_cast<int>(rm.positions.size());
         constexpr int kSegments = 32;
         rm.positions.push_back(c);

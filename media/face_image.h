@@ -11,6 +11,7 @@
 #include <glm/vec3.hpp>
 
 #include "render/render.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 
 namespace oris::media {
@@ -22,6 +23,9 @@ struct ExtraParts {
     std::vector<std::array<int, 3>> triangles;
     std::vector<render::Region> regions;
 };
+
+//! The mouth and eye parts posed at `posed` (rig::pose_mouth_parts), as extra render geometry.
+ExtraParts extra_parts(const rig::MouthParts& parts, const std::vector<glm::dvec3>& posed);
 
 //! Framing of a face picture: the whole face, forehead to chin, from the rest landmarks.
 //! The forehead is taken this many face scales above the eye line (the hairline of an adult

@@ -47,17 +47,22 @@ DemoFace demo_face(const BundledFace& f,
     report.notes = placed.notes;
     const auto face = rig::load_rigged_face(report.rig);
     const rig::Deformer deformer(face.rig, face.mesh);
+    // teeth, gums, tongue and eyes from the bundled asset, placed from the landmarks
+    const auto parts = rig::place_mouth_parts(
+        face.rig, face.mesh, rig::read_parts_asset(rig::bundled_parts_asset(samples), rig::parse_unit("cm")));
     std::size_t written = 1;
     // 2. Neutral from three views, with the muscles drawn.
     for (auto [view, name] : {std::pair{render::View::Front, "front"},
                               std::pair{render::View::Profile, "profile"},
                               std::pair{render::View::ThreeQuarter, "three-quarter"}}) {
+        const auto extra = media::extra_parts(parts, parts.rest);
         render::write_png(fout / (std::string("neutral_") + name + ".png"),
                           media::render_face(renderer,
                                              face,
                                              face.mesh.positions,
                                              view,
-                                             view == render::View::Front));
+                                             view == render::View::Front,
+                                             &extra));
         ++written;
     }
     // 3. Every actuator alone at full contraction, and a contact sheet of them.
@@ -66,7 +71,7 @@ DemoFace demo_face(const BundledFace& f,
         Activations a;
         a[id] = face.rig.clamp(id)[1];
         const auto posed = deformer.pose(a);
-        auto img = media::render_face(renderer, face, posed, render::View::Front, false);
+        auto img = face_picture(renderer, face, deformer, a, &parts);
         const std::string actuator(kActuatorNames[static_cast<std::size_t>(id)]);
         render::write_png(fout / ("muscle_" + actuator + ".png"), img);
         cells.push_back({std::move(img), actuator, "contraction " + fixed(a[id], 2)});
@@ -81,9 +86,9 @@ DemoFace demo_face(const BundledFace& f,
     const int tile = renderer.width();
     // rows: sadness fear contempt / surprise happiness anger
     render::write_png(fout / "emotions_contact_sheet.png",
-                      library_sheet(starter, face, SheetContent::Emotions, {}, tile, 3).image);
+                      library_sheet(starter, face, SheetContent::Emotions, {}, tile, 3, &parts).image);
     render::write_png(fout / "visemes_contact_sheet.png",
-                      library_sheet(starter, face, SheetContent::Visemes, {}, tile / 2, 8).image);
+                      library_sheet(starter, face, SheetContent::Visemes, {}, tile / 2, 8, &parts).image);
     written += 2;
     report.outputs = written + cells.size();
     return report;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "library/posture.h"
+#include "library/tongue.h"
 #include "media/face_image.h"
 #include "rig/deform.h"
 #include "rig/mesh.h"
@@ -45,28 +46,39 @@ std::string viseme_example(int code) {
     return code == 0 ? word : "as in \"" + word + "\"";
 }
 
+render::Image face_picture(render::Renderer& renderer,
+                           const rig::RiggedFace& face,
+                           const rig::Deformer& deformer,
+                           const Activations& a,
+                           const rig::MouthParts* parts,
+                           const rig::TongueActivations& tongue,
+                           render::View view) {
+    const auto posed = deformer.pose(a);
+    if (parts == nullptr) return media::render_face(renderer, face, posed, view, false);
+    const auto extra = media::extra_parts(*parts, rig::pose_mouth_parts(*parts, deformer, a, tongue));
+    return media::render_face(renderer, face, posed, view, false, &extra);
+}
+
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,
                            const library::EmotionTrack& mood,
                            int tile_size,
-                           int columns) {
+                           int columns,
+                           const rig::MouthParts* parts) {
     const rig::Deformer deformer(face.rig, face.mesh);
     render::Renderer renderer(tile_size, tile_size, render::kStillSamples);
     std::vector<media::SheetCell> cells;
-    std::vector<glm::dvec3> posed;
-    auto cell = [&](const Activations& a, std::string title, std::string detail) {
-        deformer.pose(a, posed);
-        cells.push_back({media::render_face(renderer, face, posed, render::View::Front, false),
-                         std::move(title), std::move(detail)});
+    auto cell = [&](const Activations& a, const rig::TongueActivations& tongue, std::string title, std::string detail) {
+        cells.push_back({face_picture(renderer, face, deformer, a, parts, tongue), std::move(title), std::move(detail)});
     };
     if (content == SheetContent::Visemes) {
         for (int v = 0; v < library::kVisemeCount; ++v)
-            cell(library::posture(lib, face.rig, v, mood, 1.0),
+            cell(library::posture(lib, face.rig, v, mood, 1.0), library::tongue_posture(v),
                  std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]), viseme_example(v));
     } else {
         for (int e = 0; e < library::kEmotionCount; ++e)
-            cell(lib.emotions[static_cast<std::size_t>(e)].contractions,
+            cell(lib.emotions[static_cast<std::size_t>(e)].contractions, {},
                  std::string(library::kEmotionNames[static_cast<std::size_t>(e)]), "weight " + fixed(1.0, 1));
         columns = std::min(columns, 3);
     }

@@ -10,6 +10,7 @@
 #include "library/viseme_library.h"
 #include "render/render.h"
 #include "rig/measure.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 
 namespace oris::produce {
@@ -47,11 +48,22 @@ std::string viseme_example(int code);
 //! tile_size pixels each with its caption strip (media::labelled_sheet): the DECtalk code and
 //! its example word, or the emotion and its weight; `columns` per row (emotions: at most three,
 //! so that the six make two rows).
+//! `parts`, when given, are drawn too (teeth, gums, tongue in each viseme's tongue posture, eyes).
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,
                            const library::EmotionTrack& mood,
                            int tile_size,
-                           int columns);
+                           int columns,
+                           const rig::MouthParts* parts = nullptr);
+
+//! `face` posed with `a`, its mouth parts (if any) with `a` and `tongue`, rendered front on.
+render::Image face_picture(render::Renderer& renderer,
+                           const rig::RiggedFace& face,
+                           const rig::Deformer& deformer,
+                           const Activations& a,
+                           const rig::MouthParts* parts,
+                           const rig::TongueActivations& tongue = {},
+                           render::View view = render::View::Front);
 
 }  // namespace oris::produce

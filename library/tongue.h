@@ -1,0 +1,25 @@
+#pragma once
+//! \file The tongue's postures per phoneme and over time. The four tongue actuators
+//! (rig/mouth_parts.h) are driven like the muscles: each viseme has a tongue target, the
+//! animator's keys interpolate them (monotone cubic between key centres), and their
+//! contractions are written beside the muscles' (`tongue_*` columns).
+
+#include <vector>
+
+#include "library/animate.h"
+#include "rig/mouth_parts.h"
+#include "speech/transcript.h"
+
+namespace oris::library {
+
+//! The tongue target of a DECtalk code: tip up for /l t d n/ and the alveolar stops and flaps
+//! (and half way for /s z/ and the postalveolars), between the teeth for /th dh/, back raised for
+//! /k g ng/, low for the open vowels, at rest otherwise. \pre 0 <= code < kVisemeCount
+rig::TongueActivations tongue_posture(int code);
+
+//! The tongue's contractions at each time of `times` for a timed phoneme sequence: one key per
+//! phoneme at its middle (as the muscles' keys), interpolated.
+std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
+                                                 const std::vector<double>& times);
+
+}  // namespace oris::library

@@ -1,0 +1,396 @@
+#include "rig/mouth_parts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "rig/vocab/errors.h"
+#include "rig/vocab/math.h"
+#include "rig/vocab/text.h"
+
+namespace oris::rig {
+namespace {
+
+// Placement search: from this many face scales in front of the asset's position, the teeth go
+// back in steps of at least this many mm until the lips clear them (at most one face scale).
+constexpr double kMaxForwardFraction = 0.08;
+constexpr double kSetbackStepMm = 0.25;
+// Placement keeps this much clearance at rest, so that the muscles' small inward motions (the
+// sphincter's draw, /f/'s lower lip) stay clear of the teeth too.
+constexpr double kPlacementClearanceMm = 2 * kLipClearanceMm;
+// Face vertices farther than this many face scales from the mouth centre are not checked.
+constexpr double kCheckRadiusFraction = 0.6;
+// The incisors are the teeth within this many face scales of the midline.
+constexpr double kIncisorHalfWidthFraction = 0.04;
+
+// Tongue postures, in face scales (s ~ 90 mm): the alveolar ridge stands about 10 mm above and
+// 8 mm behind the upper incisor edge; the back of the tongue rises ~8 mm to the palate for
+// /k g/; open vowels drop it ~4.5 mm.
+constexpr double kRidgeAboveEdge = 0.11, kRidgeBehindEdge = 0.09;
+// /th/: the tip a little past the incisor edges (the jaw's turn takes it back again).
+constexpr double kDentalPast = 0.09;
+constexpr double kBackRaise = 0.09, kLowDrop = 0.05, kLowBack = 0.015;
+// The tongue body: lower-mouth vertices at least this far (horizontally) from every lower tooth.
+constexpr double kTongueInner = 0.02, kTongueOuter = 0.06;
+
+struct Closest {
+    glm::dvec3 point;
+    double u, v, w;  // barycentric weights of the triangle's corners a, b, c
+};
+
+// Ericson, Real-Time Collision Detection 5.1.5.
+Closest closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+    const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+    if (d1 <= 0 && d2 <= 0) return {a, 1, 0, 0};
+    const glm::dvec3 bp = p - b;
+    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+    if (d3 >= 0 && d4 <= d3) return {b, 0, 1, 0};
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+        const double v = d1 / (d1 - d3);
+        return {a + v * ab, 1 - v, v, 0};
+    }
+    const glm::dvec3 cp = p - c;
+    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+    if (d6 >= 0 && d5 <= d6) return {c, 0, 0, 1};
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+        const double w = d2 / (d2 - d6);
+        return {a + w * ac, 1 - w, 0, w};
+    }
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return {b + w * (c - b), 0, 1 - w, w};
+    }
+    const double denom = 1 / (va + vb + vc);
+    const double v = vb * denom, w = vc * denom;
+    return {a + ab * v + ac * w, 1 - v - w, v, w};
+}
+
+glm::dvec3 in_frame(const Frame& f, const glm::dvec3& d) { return {glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z)}; }
+glm::dvec3 from_frame(const Frame& f, const glm::dvec3& q) { return q.x * f.x + q.y * f.y + q.z * f.z; }
+
+bool is_teeth(PartKind k) { return k == PartKind::UpperTeeth || k == PartKind::LowerTeeth; }
+
+// The midline incisor edge: the lowest upper (or highest lower) tooth vertex near the midline.
+glm::dvec3 incisor_edge(const std::vector<glm::dvec3>& pos,
+                        const std::vector<PartKind>& kind,
+                        PartKind which,
+                        const Frame& fr,
+                        const glm::dvec3& midline,
+                        double half_width) {
+    glm::dvec3 best(0.0);
+    double score = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+        if (kind[i] != which) continue;
+        const glm::dvec3 q = in_frame(fr, pos[i] - midline);
+        if (std::abs(q.x) > half_width) continue;
+        const double s = which == PartKind::UpperTeeth ? -q.y : q.y;
+        if (s > score) {
+            score = s;
+            best = pos[i];
+        }
+    }
+    ORIS_CHECK(std::isfinite(score), "mouth parts: no incisor near the midline");
+    return best;
+}
+
+}  // namespace
+
+PartsAsset read_parts_asset(const std::filesystem::path& path, LengthUnit unit) {
+    PartsAsset a;
+    a.source = path.string();
+    PartKind kind = PartKind::UpperTeeth;
+    int side = 0;
+    bool in_group = false;
+    std::vector<bool> landmark_seen(68, false);
+    std::vector<int> vertex_kind_set;
+    std::vector<std::vector<int>> faces;
+    std::vector<std::pair<PartKind, int>> face_group;
+    auto fail = [&](int line, const std::string& what) {
+        throw InvalidInput(path.string() + ":" + std::to_string(line) + ": " + what);
+    };
+    for_each_line(path, "cannot open the mouth parts file", [&](const std::string& line, int number) {
+        std::istringstream in(line);
+        std::string tag;
+        in >> tag;
+        if (tag == "#") {
+            std::string word;
+            in >> word;
+            if (word != "landmark") return;
+            int i = -1;
+            glm::dvec3 p;
+            if (!(in >> i >> p.x >> p.y >> p.z) || i < 0 || i >= 68) fail(number, "expected '# landmark i x y z', 0 <= i < 68");
+            a.landmarks[static_cast<std::size_t>(i)] = p * unit.mm;
+            landmark_seen[static_cast<std::size_t>(i)] = true;
+        } else if (tag == "v") {
+            glm::dvec3 p;
+            if (!(in >> p.x >> p.y >> p.z) || !std::isfinite(p.x + p.y + p.z)) fail(number, "expected 'v x y z' (finite numbers)");
+            a.positions.push_back(p * unit.mm);
+        } else if (tag == "g") {
+            std::string name;
+            in >> name;
+            side = 0;
+            if (name.size() > 2 && (name.ends_with("_l") || name.ends_with("_r"))) {
+                side = name.back() == 'l' ? 1 : -1;
+                name.resize(name.size() - 2);
+            }
+            const auto it = std::find(kPartKindNames.begin(), kPartKindNames.end(), name);
+            if (it == kPartKindNames.end()) fail(number, "unknown part '" + name + "'");
+            kind = static_cast<PartKind>(it - kPartKindNames.begin());
+            if ((kind == PartKind::Sclera || kind == PartKind::Iris) != (side != 0))
+                fail(number, "eye parts need _l or _r, mouth parts neither");
+            in_group = true;
+        } else if (tag == "f") {
+            if (!in_group) fail(number, "a face before any 'g' group");
+            std::vector<int> f;
+            std::string item;
+            while (in >> item) {
+                const int v = std::atoi(item.c_str());
+                if (v < 1 || v > static_cast<int>(a.positions.size())) fail(number, "face vertex " + item + " is not a vertex");
+                f.push_back(v - 1);
+            }
+            if (f.size() < 3) fail(number, "a face needs 3 vertices or more");
+            faces.push_back(std::move(f));
+            face_group.emplace_back(kind, side);
+        }
+    });
+    for (int i = 0; i < 68; ++i)
+        if (!landmark_seen[static_cast<std::size_t>(i)]) throw InvalidInput(path.string() + ": landmark " + std::to_string(i) + " is missing");
+    a.kind.assign(a.positions.size(), PartKind::UpperTeeth);
+    a.side.assign(a.positions.size(), 0);
+    std::vector<bool> used(a.positions.size(), false);
+    std::array<int, kPartKindCount> count{};
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+        const auto& f = faces[k];
+        for (int v : f) {
+            a.kind[static_cast<std::size_t>(v)] = face_group[k].first;
+            a.side[static_cast<std::size_t>(v)] = face_group[k].second;
+            used[static_cast<std::size_t>(v)] = true;
+        }
+        ++count[static_cast<std::size_t>(face_group[k].first)];
+        for (std::size_t j = 1; j + 1 < f.size(); ++j) a.triangles.push_back({f[0], f[j], f[j + 1]});
+    }
+    for (int k = 0; k < kPartKindCount; ++k)
+        if (count[static_cast<std::size_t>(k)] == 0)
+            throw InvalidInput(path.string() + ": part '" + std::string(kPartKindNames[static_cast<std::size_t>(k)]) + "' has no faces");
+    return a;
+}
+
+std::filesystem::path bundled_parts_asset(const std::filesystem::path& samples) {
+    return samples / "mouth_parts" / "ict_mouth_parts.obj";
+}
+
+double signed_distance_to_parts(const MouthParts& parts,
+                                const std::vector<glm::dvec3>& posed,
+                                PartKind kind,
+                                const glm::dvec3& p) {
+    // distance: the nearest triangle; sign: the parity of a ray's crossings (each tooth is a
+    // closed surface, so an odd count is inside, whatever the triangles' orientation)
+    double best = std::numeric_limits<double>::infinity();
+    int crossings = 0;
+    const glm::dvec3 dir = glm::normalize(glm::dvec3(0.131, 0.217, 0.967));  // off-axis: no edge hits
+    for (const auto& t : parts.triangles) {
+        if (parts.kind[static_cast<std::size_t>(t[0])] != kind) continue;
+        const glm::dvec3 &a = posed[static_cast<std::size_t>(t[0])], &b = posed[static_cast<std::size_t>(t[1])],
+                         &c = posed[static_cast<std::size_t>(t[2])];
+        best = std::min(best, glm::length(p - closest_on_triangle(p, a, b, c).point));
+        // Moeller-Trumbore
+        const glm::dvec3 e1 = b - a, e2 = c - a, h = glm::cross(dir, e2);
+        const double det = glm::dot(e1, h);
+        if (std::abs(det) < 1e-15) continue;
+        const glm::dvec3 q = p - a;
+        const double u = glm::dot(q, h) / det;
+        if (u < 0 || u > 1) continue;
+        const glm::dvec3 r = glm::cross(q, e1);
+        const double v = glm::dot(dir, r) / det;
+        if (v < 0 || u + v > 1) continue;
+        if (glm::dot(e2, r) / det > 0) ++crossings;
+    }
+    return crossings % 2 == 1 ? -best : best;
+}
+
+Clearance lip_clearance(const MouthParts& parts,
+                        const std::vector<glm::dvec3>& posed_parts,
+                        const Rig& rig,
+                        const std::vector<glm::dvec3>& posed_face) {
+    // the teeth's bounding box: a face vertex outside it by more than the clearance is clear
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < posed_parts.size(); ++i)
+        if (is_teeth(parts.kind[i])) {
+            lo = glm::min(lo, posed_parts[i]);
+            hi = glm::max(hi, posed_parts[i]);
+        }
+    lo -= glm::dvec3(2 * kLipClearanceMm);
+    hi += glm::dvec3(2 * kLipClearanceMm);
+    Clearance c{std::numeric_limits<double>::infinity(), -1};
+    const double radius = kCheckRadiusFraction * rig.face_scale_mm;
+    for (std::size_t v = 0; v < posed_face.size(); ++v) {
+        const auto region = rig.labels.region[v];
+        if (region != 0 && region != 1) continue;  // lips and skin; not the mouth interior or eyes
+        const glm::dvec3& p = posed_face[v];
+        if (glm::length(p - rig.orbicularis.centre) > radius) continue;
+        if (glm::any(glm::lessThan(p, lo)) || glm::any(glm::greaterThan(p, hi))) continue;
+        for (const PartKind k : {PartKind::UpperTeeth, PartKind::LowerTeeth}) {
+            const double d = signed_distance_to_parts(parts, posed_parts, k, p);
+            if (d < c.mm) c = {d, static_cast<int>(v)};
+        }
+    }
+    return c;
+}
+
+std::vector<glm::dvec3> pose_mouth_parts(const MouthParts& parts,
+                                         const Deformer& deformer,
+                                         const Activations& a,
+                                         const TongueActivations& tongue) {
+    std::vector<glm::dvec3> out = parts.rest;
+    for (int k = 0; k < kTongueActuatorCount; ++k) {
+        const double c = std::clamp(std::isnan(tongue[static_cast<std::size_t>(k)]) ? 0.0 : tongue[static_cast<std::size_t>(k)], 0.0, 1.0);
+        if (c == 0) continue;
+        const auto& B = parts.tongue[static_cast<std::size_t>(k)];
+        for (std::size_t i = 0; i < B.vertex.size(); ++i) out[static_cast<std::size_t>(B.vertex[i])] += c * B.displacement[i];
+    }
+    const double cj = deformer.clamped(a)[kJawId];
+    if (cj != 0)
+        for (std::size_t i = 0; i < out.size(); ++i)
+            if (parts.jaw[i]) out[i] += deformer.jaw_displacement(out[i], 1.0, cj);
+    return out;
+}
+
+MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset& asset) {
+    const Frame& fr = rig.frame;
+    const double s = rig.face_scale_mm;
+    auto T = [&](int i) { return rest.positions[static_cast<std::size_t>(rig.landmarks[i])]; };
+    auto A = [&](int i) { return asset.landmarks[static_cast<std::size_t>(i)]; };
+    const double ratio_s = s / glm::length(A(36) - A(45));
+    const double ratio_w = glm::length(T(48) - T(54)) / glm::length(A(48) - A(54));
+    const glm::dvec3 mouth_scale(std::sqrt(ratio_s * ratio_w), ratio_s, ratio_s);
+
+    MouthParts parts;
+    parts.triangles = asset.triangles;
+    parts.kind = asset.kind;
+    parts.rest.resize(asset.positions.size());
+    parts.jaw.assign(asset.positions.size(), 0);
+    for (std::size_t i = 0; i < asset.positions.size(); ++i) {
+        const glm::dvec3& p = asset.positions[i];
+        const int side = asset.side[i];
+        if (side == 0) {  // mouth: about the inner upper lip
+            parts.rest[i] = T(62) + from_frame(fr, mouth_scale * (p - A(62)));
+            parts.jaw[i] = asset.kind[i] == PartKind::LowerTeeth || asset.kind[i] == PartKind::LowerMouth;
+        } else {  // an eye: about the midpoint of its corners, scaled by their distance
+            const int c0 = side > 0 ? 42 : 36, c1 = side > 0 ? 45 : 39;
+            const double e = glm::length(T(c0) - T(c1)) / glm::length(A(c0) - A(c1));
+            parts.rest[i] = 0.5 * (T(c0) + T(c1)) + from_frame(fr, e * (p - 0.5 * (A(c0) + A(c1))));
+        }
+    }
+    // The asset's sclera is the whole eyeball, its front a clear cornea over the iris: drop the
+    // sclera triangles in front of the iris so that the iris shows.
+    for (const int side : {1, -1}) {
+        glm::dvec3 centre(0.0), iris(0.0);
+        int ns = 0, ni = 0;
+        for (std::size_t i = 0; i < parts.rest.size(); ++i) {
+            if (asset.side[i] != side) continue;
+            if (parts.kind[i] == PartKind::Sclera) centre += parts.rest[i], ++ns;
+            if (parts.kind[i] == PartKind::Iris) iris += parts.rest[i], ++ni;
+        }
+        if (ns == 0 || ni == 0) continue;
+        centre /= double(ns);
+        const glm::dvec3 gaze = glm::normalize(iris / double(ni) - centre);
+        double cone = 1.0;  // the smallest cosine between the gaze and an iris vertex
+        for (std::size_t i = 0; i < parts.rest.size(); ++i)
+            if (asset.side[i] == side && parts.kind[i] == PartKind::Iris)
+                cone = std::min(cone, glm::dot(glm::normalize(parts.rest[i] - centre), gaze));
+        std::erase_if(parts.triangles, [&](const std::array<int, 3>& t) {
+            const auto a = static_cast<std::size_t>(t[0]);
+            if (asset.side[a] != side || parts.kind[a] != PartKind::Sclera) return false;
+            const glm::dvec3 m = (parts.rest[a] + parts.rest[static_cast<std::size_t>(t[1])] +
+                                  parts.rest[static_cast<std::size_t>(t[2])]) / 3.0;
+            return glm::dot(glm::normalize(m - centre), gaze) > cone;
+        });
+    }
+    // the upper incisor edge onto the teeth line
+    const double half_width = kIncisorHalfWidthFraction * s;
+    auto move_mouth = [&](const glm::dvec3& d) {
+        for (std::size_t i = 0; i < parts.rest.size(); ++i)
+            if (asset.side[i] == 0) parts.rest[i] += d;
+    };
+    {
+        const glm::dvec3 edge = incisor_edge(parts.rest, parts.kind, PartKind::UpperTeeth, fr, T(62), half_width);
+        const double want = glm::dot(T(62) - fr.origin, fr.y) - kTeethShowFraction * s;
+        move_mouth((want - glm::dot(edge - fr.origin, fr.y)) * fr.y);
+    }
+    // as far forward as keeps every lip and skin vertex clear of the teeth, at rest and with the
+    // jaw at its closing limit: the upper lip rests on the incisors
+    const Deformer deformer(rig, rest);
+    std::vector<Activations> checks(2);
+    checks[1][kJawId] = rig.clamp(kJawId)[0];
+    std::vector<std::vector<glm::dvec3>> faces;
+    for (const auto& a : checks) faces.push_back(deformer.pose(a));
+    auto clearance = [&] {
+        double worst = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < checks.size(); ++k)
+            worst = std::min(worst, lip_clearance(parts, pose_mouth_parts(parts, deformer, checks[k], {}), rig, faces[k]).mm);
+        return worst;
+    };
+    move_mouth(kMaxForwardFraction * s * fr.z);
+    double offset = kMaxForwardFraction * s;  // forward of the asset's own position
+    for (double worst = clearance(); worst < kPlacementClearanceMm; worst = clearance()) {
+        if (offset < -s)
+            throw InvalidInput(rig.id + ": mouth parts: the teeth stay inside the lips " + std::to_string(-worst) +
+                               " mm deep after setting them back one face scale");
+        const double step = std::max(kSetbackStepMm, 0.5 * (kPlacementClearanceMm - worst));
+        move_mouth(-step * fr.z);
+        offset -= step;
+    }
+    parts.setback_mm = -offset;
+    parts.upper_incisor_edge = incisor_edge(parts.rest, parts.kind, PartKind::UpperTeeth, fr, T(62), half_width);
+    parts.lower_incisor_edge = incisor_edge(parts.rest, parts.kind, PartKind::LowerTeeth, fr, T(62), half_width);
+
+    // the tongue body: lower-mouth vertices away from the lower teeth
+    std::vector<glm::dvec3> lower_teeth;
+    for (std::size_t i = 0; i < parts.rest.size(); ++i)
+        if (parts.kind[i] == PartKind::LowerTeeth) lower_teeth.push_back(in_frame(fr, parts.rest[i]));
+    std::vector<double> body(parts.rest.size(), 0.0);
+    double tip_z = -std::numeric_limits<double>::infinity(), back_z = std::numeric_limits<double>::infinity();
+    const glm::dvec3 mid = in_frame(fr, T(62));
+    for (std::size_t i = 0; i < parts.rest.size(); ++i) {
+        if (parts.kind[i] != PartKind::LowerMouth) continue;
+        const glm::dvec3 q = in_frame(fr, parts.rest[i]);
+        double d = std::numeric_limits<double>::infinity();
+        for (const auto& t : lower_teeth) d = std::min(d, std::hypot(q.x - t.x, q.z - t.z));
+        body[i] = smoothstep(kTongueInner * s, kTongueOuter * s, d);
+        if (body[i] < 0.5) continue;
+        back_z = std::min(back_z, q.z);
+        if (std::abs(q.x - mid.x) < half_width && q.z > tip_z) {
+            tip_z = q.z;
+            parts.tongue_tip = static_cast<int>(i);
+        }
+    }
+    if (parts.tongue_tip < 0) throw InvalidInput(asset.source + ": no tongue found behind the lower teeth");
+    const glm::dvec3 tip = parts.rest[static_cast<std::size_t>(parts.tongue_tip)];
+    const glm::dvec3 ridge = parts.upper_incisor_edge + kRidgeAboveEdge * s * fr.y - kRidgeBehindEdge * s * fr.z;
+    const glm::dvec3 dental = 0.5 * (parts.upper_incisor_edge + parts.lower_incisor_edge) + kDentalPast * s * fr.z;
+    const double length = std::max(tip_z - back_z, 1e-6);
+    for (std::size_t i = 0; i < parts.rest.size(); ++i) {
+        if (body[i] <= 0) continue;
+        const double u = (glm::dot(parts.rest[i], fr.z) - back_z) / length;  // 0 back, 1 tip
+        const double front = smoothstep(0.3, 0.95, u), rear = 1 - smoothstep(0.25, 0.7, u);
+        const std::array<glm::dvec3, kTongueActuatorCount> d = {
+            body[i] * front * (ridge - tip),
+            body[i] * front * (dental - tip),
+            body[i] * rear * kBackRaise * s * fr.y,
+            body[i] * (-kLowDrop * s * fr.y - kLowBack * s * fr.z),
+        };
+        for (int k = 0; k < kTongueActuatorCount; ++k)
+            if (glm::length(d[static_cast<std::size_t>(k)]) > 0) {
+                parts.tongue[static_cast<std::size_t>(k)].vertex.push_back(static_cast<int>(i));
+                parts.tongue[static_cast<std::size_t>(k)].displacement.push_back(d[static_cast<std::size_t>(k)]);
+            }
+    }
+    return parts;
+}
+
+}  // namespace oris::rig

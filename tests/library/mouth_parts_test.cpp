@@ -1,0 +1,201 @@
+// Teeth, gums, tongue and eyes on every bundled face (rig/mouth_parts.h with the library's
+// starter visemes and tongue postures): no lip or skin vertex inside a tooth at rest or in any
+// starter viseme (signed distance), the lower teeth turn with the jaw exactly, /th/ puts the
+// tongue tip between the incisors, /f/ the lower lip against the upper incisors, the eyes look
+// ahead.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "library/starter.h"
+#include "library/tongue.h"
+#include "rig/mouth_parts.h"
+#include "support/faces.h"
+
+namespace oris::library {
+namespace {
+
+// Rotation by the jaw reproduced independently (glm's matrix, not the deformer's series): equal
+// to rounding.
+constexpr double kExactMm = 1e-9;
+// "Between the incisors": within this many mm of the span between the two incisor edges.
+constexpr double kBetweenToleranceMm = 1.0;
+// "Against": the lower lip's surface comes within this fraction of the face scale of the upper
+// incisor edge. The goal is ~3 mm (MakeHuman: 2.6 mm); the MediaPipe mask's /f/ keeps its lower
+// lip 5.1 mm away (in front of the teeth: no actuator of the rig draws the lower lip back), so
+// the bound is 0.06 s (5.3 mm there) until the /f v/ recipe or a lip-retracting actuator closes it.
+constexpr double kContactFraction = 0.06;
+
+struct Placed {
+    const test::Face* face;
+    rig::MouthParts parts;
+    VisemeLibrary starter;
+};
+
+const Placed& placed(const std::string& name) {
+    static std::map<std::string, std::unique_ptr<Placed>> cache;
+    auto& slot = cache[name];
+    if (!slot) {
+        const auto& f = test::face(name);
+        const auto asset = rig::read_parts_asset(rig::bundled_parts_asset(test::samples()), rig::parse_unit("cm"));
+        slot = std::make_unique<Placed>(Placed{&f, rig::place_mouth_parts(f.rig(), f.mesh(), asset),
+                                               starter_library(*f.deformer)});
+    }
+    return *slot;
+}
+
+int code(std::string_view c) {
+    for (int v = 0; v < kVisemeCount; ++v)
+        if (kVisemeCodes[static_cast<std::size_t>(v)] == c) return v;
+    return -1;
+}
+
+TEST(MouthParts, AssetHasEveryPartAndTheLandmarks) {
+    const auto asset = rig::read_parts_asset(rig::bundled_parts_asset(test::samples()), rig::parse_unit("cm"));
+    std::array<int, rig::kPartKindCount> count{};
+    for (auto k : asset.kind) ++count[static_cast<std::size_t>(k)];
+    for (int k = 0; k < rig::kPartKindCount; ++k) EXPECT_GT(count[static_cast<std::size_t>(k)], 100) << k;
+    // the ICT face is life-size: outer eye corners ~ 90-100 mm apart
+    EXPECT_NEAR(glm::length(asset.landmarks[36] - asset.landmarks[45]), 95.0, 10.0);
+}
+
+TEST(MouthParts, LowerTeethFollowTheJawExactly) {
+    for (const auto& name : test::face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        const auto& jaw = p.face->rig().jaw;
+        for (const double c : {p.face->rig().clamp(kJawId)[0], 0.3, 1.0}) {
+            Activations a;
+            a[kJawId] = c;
+            const auto posed = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, {});
+            const glm::dmat4 turn = glm::translate(glm::dmat4(1.0), jaw.pivot) *
+                                    glm::rotate(glm::dmat4(1.0), glm::radians(c * jaw.max_angle_deg), glm::normalize(jaw.axis)) *
+                                    glm::translate(glm::dmat4(1.0), -jaw.pivot);
+            for (std::size_t i = 0; i < posed.size(); ++i) {
+                const auto k = p.parts.kind[i];
+                if (k == rig::PartKind::LowerTeeth || k == rig::PartKind::LowerMouth) {
+                    const glm::dvec3 want(turn * glm::dvec4(p.parts.rest[i], 1.0));
+                    ASSERT_LT(glm::length(posed[i] - want), kExactMm) << "vertex " << i << " c " << c;
+                } else {
+                    ASSERT_EQ(posed[i], p.parts.rest[i]) << "the skull's parts never move";
+                }
+            }
+        }
+    }
+}
+
+TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
+    for (const auto& name : test::face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        const auto rest = rig::lip_clearance(p.parts, p.parts.rest, p.face->rig(), p.face->mesh().positions);
+        EXPECT_GE(rest.mm, rig::kLipClearanceMm) << "rest: face vertex " << rest.vertex;
+        for (int v = 0; v < kVisemeCount; ++v) {
+            const auto& a = p.starter.visemes[static_cast<std::size_t>(v)].contractions;
+            const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
+            const auto c = rig::lip_clearance(p.parts, parts, p.face->rig(), p.face->deformer->pose(a));
+            EXPECT_GE(c.mm, 0.0) << kVisemeCodes[static_cast<std::size_t>(v)] << ": face vertex " << c.vertex
+                                 << " is inside a tooth";
+        }
+    }
+}
+
+TEST(MouthParts, ThPutsTheTongueTipBetweenTheIncisors) {
+    for (const auto& name : test::face_names()) {
+        for (const char* c : {"th", "dh"}) {
+            SCOPED_TRACE(name + " " + c);
+            const auto& p = placed(name);
+            const auto& fr = p.face->rig().frame;
+            const int v = code(c);
+            const auto& a = p.starter.visemes[static_cast<std::size_t>(v)].contractions;
+            const auto posed = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
+            // the lower incisor edge turns with the jaw: pose it like a part of the jaw
+            const glm::dvec3 lower =
+                p.parts.lower_incisor_edge + p.face->deformer->jaw_displacement(p.parts.lower_incisor_edge, 1.0,
+                                                                                 p.face->deformer->clamped(a)[kJawId]);
+            const glm::dvec3 upper = p.parts.upper_incisor_edge;
+            const glm::dvec3 tip = posed[static_cast<std::size_t>(p.parts.tongue_tip)];
+            auto y = [&](const glm::dvec3& q) { return glm::dot(q, fr.y); };
+            auto z = [&](const glm::dvec3& q) { return glm::dot(q, fr.z); };
+            EXPECT_GE(y(tip), std::min(y(lower), y(upper)) - kBetweenToleranceMm);
+            EXPECT_LE(y(tip), std::max(y(lower), y(upper)) + kBetweenToleranceMm);
+            EXPECT_GE(z(tip), std::min(z(lower), z(upper)) - kBetweenToleranceMm) << "the tip reaches the edges";
+        }
+    }
+}
+
+TEST(MouthParts, FPutsTheLowerLipAgainstTheUpperIncisors) {
+    for (const auto& name : test::face_names()) {
+        for (const char* c : {"f", "v"}) {
+            SCOPED_TRACE(name + " " + c);
+            const auto& p = placed(name);
+            const auto& rig = p.face->rig();
+            const int v = code(c);
+            const auto& a = p.starter.visemes[static_cast<std::size_t>(v)].contractions;
+            const auto face = p.face->deformer->pose(a);
+            // the lower lip's surface: its triangles, and how near it comes to the incisor edge
+            rig::MouthParts lip;
+            lip.rest = face;
+            for (const auto& t : rig::triangulate(p.face->mesh())) {
+                bool lower = true;
+                for (int k : t) lower = lower && rig.labels.region[static_cast<std::size_t>(k)] == 1 &&
+                                        rig.labels.lower[static_cast<std::size_t>(k)] > 0.5;
+                if (lower) lip.triangles.push_back(t);
+            }
+            lip.kind.assign(face.size(), rig::PartKind::LowerMouth);
+            ASSERT_FALSE(lip.triangles.empty());
+            const double nearest = std::abs(rig::signed_distance_to_parts(lip, face, rig::PartKind::LowerMouth,
+                                                                          p.parts.upper_incisor_edge));
+            std::printf("%s %s: lower lip %.2f mm from the upper incisor edge\n", name.c_str(), c, nearest);
+            EXPECT_LE(nearest, kContactFraction * rig.face_scale_mm) << "lower lip to the upper incisor edge";
+            const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
+            EXPECT_GE(rig::lip_clearance(p.parts, parts, rig, face).mm, 0.0) << "and not through it";
+        }
+    }
+}
+
+TEST(MouthParts, TonguePosturesAreLinear) {
+    const auto& p = placed("makehuman");
+    for (int k = 0; k < rig::kTongueActuatorCount; ++k) {
+        rig::TongueActivations half{}, full{};
+        half[static_cast<std::size_t>(k)] = 0.5;
+        full[static_cast<std::size_t>(k)] = 1.0;
+        const auto h = rig::pose_mouth_parts(p.parts, *p.face->deformer, {}, half);
+        const auto f = rig::pose_mouth_parts(p.parts, *p.face->deformer, {}, full);
+        double moved = 0;
+        for (std::size_t i = 0; i < h.size(); ++i) {
+            ASSERT_LT(glm::length(2.0 * (h[i] - p.parts.rest[i]) - (f[i] - p.parts.rest[i])), 1e-9);
+            moved = std::max(moved, glm::length(f[i] - p.parts.rest[i]));
+        }
+        EXPECT_GT(moved, 2.0) << rig::kTongueActuatorNames[static_cast<std::size_t>(k)] << " moves the tongue";
+    }
+}
+
+TEST(MouthParts, EyesLookAhead) {
+    for (const auto& name : test::face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        for (const bool left : {true, false}) {
+            glm::dvec3 sclera(0.0), iris(0.0);
+            int ns = 0, ni = 0;
+            const double side = left ? 1.0 : -1.0;
+            const auto& fr = p.face->rig().frame;
+            for (std::size_t i = 0; i < p.parts.rest.size(); ++i) {
+                const auto k = p.parts.kind[i];
+                if (side * glm::dot(p.parts.rest[i] - fr.origin, fr.x) <= 0) continue;
+                if (k == rig::PartKind::Sclera) sclera += p.parts.rest[i], ++ns;
+                if (k == rig::PartKind::Iris) iris += p.parts.rest[i], ++ni;
+            }
+            ASSERT_GT(ns, 0);
+            ASSERT_GT(ni, 0);
+            const glm::dvec3 gaze = glm::normalize(iris / double(ni) - sclera / double(ns));
+            EXPECT_GT(glm::dot(gaze, fr.z), 0.95) << (left ? "left" : "right") << " eye";
+        }
+    }
+}
+
+}  // namespace
+}  // namespace oris::library

@@ -6,6 +6,7 @@ option(ORIS_WARNINGS_AS_ERRORS "-Werror on oris targets" OFF)  # .ci/run turns i
 option(ORIS_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
 option(ORIS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ORIS_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(ORIS_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; .ci/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -17,6 +18,12 @@ endif()
 if(ORIS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(ORIS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ORIS_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage for libFuzzer in every oris library
 endif()
 
 # ---- dependencies (Debian 12 packages; .ci/install-deps installs them) -----------------------
@@ -87,6 +94,11 @@ foreach(module speech capture fit library media author produce cli)
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# ---- fuzz targets (and the readers the fuzz regression test feeds) ----------------------------
+if(ORIS_FUZZ OR ORIS_BUILD_TESTS)
+  add_subdirectory(fuzz)
+endif()
 
 # ---- tests and benchmarks --------------------------------------------------------------------
 if(ORIS_BUILD_TESTS)

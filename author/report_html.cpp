@@ -32,6 +32,8 @@ std::string html_escape(const std::string& s) {
             o += "&amp;";
         else if (c == '"')
             o += "&quot;";
+        else if (c == '\'')
+            o += "&#39;";
         else
             o += c;
     }

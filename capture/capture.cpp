@@ -23,6 +23,7 @@
 #include "capture/one_euro.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/limits.h"
 
 namespace oris::capture {
 namespace {
@@ -50,6 +51,8 @@ Video open_video(const std::filesystem::path& path, const char* what) {
     if (!v.cap.isOpened())
         throw IoError(name + ": cannot open " + what +
                       " (expected a video FFmpeg can decode, an image, or a %d image pattern)");
+    check_limit(Limit::VideoPixels, v.cap.get(cv::CAP_PROP_FRAME_WIDTH), name + ": width");
+    check_limit(Limit::VideoPixels, v.cap.get(cv::CAP_PROP_FRAME_HEIGHT), name + ": height");
     v.fps = v.cap.get(cv::CAP_PROP_FPS);
     if (!(v.fps > 0 && v.fps < 1000)) v.fps = kFallbackFps;
     const double n = v.cap.get(cv::CAP_PROP_FRAME_COUNT);
@@ -328,6 +331,7 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     cv::Mat img, grey, side_img;
     int side_frames = 0;
     while (v.cap.read(img) && !img.empty()) {
+        check_limit(Limit::VideoFrames, static_cast<double>(raw.size() + 1), video.string());
         if (track.width == 0) {
             track.width = img.cols;
             track.height = img.rows;

@@ -36,6 +36,7 @@ void add_rig_command(CLI::App& app, Report& report) {
         const auto out_dir = std::filesystem::absolute(o->out).parent_path();
         po.mesh_path = std::filesystem::relative(std::filesystem::absolute(o->mesh), out_dir).string();
         po.jaw_max_angle_deg = o->jaw_deg;
+        po.landmarks_name = o->landmarks;
         if (!o->lip_line.empty()) po.lip_line = rig::read_vertex_loop(o->lip_line);
         const auto placed = rig::place_rig(mesh, lm, po);
         rig::write_rig(o->out, placed.rig);

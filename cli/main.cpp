@@ -9,6 +9,7 @@
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/limits.h"
 
 namespace {
 
@@ -29,6 +30,21 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", "oris 0.1.0");
     bool json = false;
     app.add_flag("--json", json, "print a machine-readable summary on stdout");
+    std::string limits_help = "raise (or lower) a limit on what an input file may ask for, NAME=N:";
+    for (const auto& l : oris::kLimitDefaults)
+        limits_help += " " + std::string(l.name) + " (" + std::to_string(l.value) + ")";
+    app.add_option_function<std::vector<std::string>>(
+           "--limit",
+           [](const std::vector<std::string>& specs) {
+               try {
+                   for (const auto& s : specs) oris::set_limit_from_option(s);
+               } catch (const oris::InvalidInput& e) {
+                   throw CLI::ValidationError(e.what());  // a usage error: exit 2
+               }
+           },
+           limits_help)
+        ->type_name("NAME=N")
+        ->take_all();
     oris::cli::Report report;
     auto commands = oris::cli::command_registry();
     std::stable_sort(commands.begin(), commands.end(), [](const auto& a, const auto& b) { return a.order < b.order; });

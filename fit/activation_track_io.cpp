@@ -1,6 +1,9 @@
 #include "fit/activation_track_io.h"
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <utility>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -87,10 +90,14 @@ void write_activation_track(const std::filesystem::path& path,
 ActivationTrack read_activation_track(const std::filesystem::path& path) {
     const std::string file = path.string();
     json j = jsonio::read_document<json>(path, "activation track", "oris-activation-track");
-    if (j.value("version", 0) != 1) throw InvalidInput(file + ": version: expected 1");
+    if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
+        throw InvalidInput(file + ": version: expected 1");
     ActivationTrack t;
-    t.rig_id = j.value("rig", "");
-    t.source = j.value("source", "");
+    for (const auto& [key, field] : {std::pair{"rig", &t.rig_id}, std::pair{"source", &t.source}}) {
+        if (!j.contains(key) || j[key].is_null()) continue;
+        if (!j[key].is_string()) throw InvalidInput(file + ": " + key + ": expected a string");
+        *field = j[key].get<std::string>();
+    }
     if (!j.contains("fps") || !j["fps"].is_number() || !(j["fps"].get<double>() > 0))
         throw InvalidInput(file + ": fps: expected a number > 0");
     t.fps = j["fps"].get<double>();
@@ -100,13 +107,14 @@ ActivationTrack read_activation_track(const std::filesystem::path& path) {
         const json& f = j["frames"][n];
         const std::string where = file + ": frames[" + std::to_string(n) + "]";
         ActivationFrame af;
-        try {
-            af.index = f.at("index").get<int>();
-            af.time_s = f.at("time_s").get<double>();
-            af.fitted = f.at("fitted").get<bool>();
-        } catch (const json::exception&) {
-            throw InvalidInput(where + ": expected index, time_s and fitted");
-        }
+        if (!f.is_object() || !f.contains("index") || !f["index"].is_number_integer() ||
+            f["index"].get<std::int64_t>() < 0 || f["index"].get<std::int64_t>() > std::numeric_limits<int>::max() ||
+            !f.contains("time_s") || !f["time_s"].is_number() || !std::isfinite(f["time_s"].get<double>()) ||
+            !f.contains("fitted") || !f["fitted"].is_boolean())
+            throw InvalidInput(where + ": expected index (an integer >= 0), time_s (a number) and fitted (true/false)");
+        af.index = f["index"].get<int>();
+        af.time_s = f["time_s"].get<double>();
+        af.fitted = f["fitted"].get<bool>();
         if (af.fitted) {
             if (!f.contains("contractions") || !f["contractions"].is_object())
                 throw InvalidInput(where + ".contractions: expected an object");

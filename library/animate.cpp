@@ -9,6 +9,8 @@
 #include "speech/phone_table.h"
 #include "speech/phonemes.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/format.h"
+#include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
 
 namespace oris::library {
@@ -465,6 +467,8 @@ std::vector<Activations> blend_emotion(const std::vector<Activations>& speech,
 }
 
 std::vector<double> frame_times(double duration_s, double fps) {
+    check_limit(Limit::VideoFrames, duration_s * fps,
+                "an animation of " + fixed(duration_s, 2) + " s at " + fixed(fps, 2) + " fps: frames");
     const auto n =
         std::max<long long>(1, static_cast<long long>(std::ceil(duration_s * fps - 1e-9)));
     std::vector<double> t(static_cast<std::size_t>(n));

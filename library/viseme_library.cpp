@@ -154,12 +154,7 @@ int emotion_index(std::string_view name) {
 }
 
 VisemeLibrary parse_library(std::string_view text, const std::string& name) {
-    json j;
-    try {
-        j = json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw IoError(name + ": not valid JSON: " + e.what());
-    }
+    const json j = jsonio::parse_text<json>(text, name);
     try {
         if (!j.is_object()) throw InvalidInput("expected a JSON object");
         const json& fmt = member(j, "format", "");
@@ -220,12 +215,7 @@ VisemeLibrary parse_library(std::string_view text, const std::string& name) {
 }
 
 VisemeLibrary read_library(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw IoError(path.string() + ": cannot open for reading");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw IoError(path.string() + ": read failed");
-    return parse_library(ss.str(), path.string());
+    return parse_library(jsonio::read_whole_file(path, "viseme library"), path.string());
 }
 
 std::string library_to_json(const VisemeLibrary& lib) {

@@ -37,6 +37,7 @@ DemoFace demo_face(const BundledFace& f,
     const auto lm = rig::read_landmarks(dir / "landmarks.json", mesh.vertex_count());
     rig::PlaceOptions po;
     po.id = f.name;
+    po.landmarks_name = (dir / "landmarks.json").string();
     po.mesh_path = fs::relative(fs::absolute(dir / f.mesh), fs::absolute(fout)).string();
     if (f.lip_line) po.lip_line = rig::read_vertex_loop((dir / f.lip_line).string());
     const auto placed = rig::place_rig(mesh, lm, po);

@@ -1,6 +1,8 @@
 #include "rig/landmarks.h"
 
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "rig/vocab/errors.h"
@@ -39,9 +41,10 @@ Landmarks read_landmarks(const std::filesystem::path& path, int vertex_count) {
     Landmarks lm;
     for (int i = 0; i < lm68::kCount; ++i) {
         const auto& v = arr[static_cast<std::size_t>(i)];
-        if (!v.is_number_integer())
-            throw InvalidInput(where + ": vertices[" + std::to_string(i) + "]: expected an integer, got " +
-                               v.dump());
+        if (!v.is_number_integer() || v.get<std::int64_t>() < -1 ||
+            v.get<std::int64_t>() > std::numeric_limits<int>::max())  // not cut down to an int
+            throw InvalidInput(where + ": vertices[" + std::to_string(i) + "]: expected an integer vertex index, got " +
+                               v.dump().substr(0, 40));
         lm.vertex[static_cast<std::size_t>(i)] = v.get<int>();
     }
     validate_landmarks(lm, vertex_count, where);

@@ -7,9 +7,14 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include <unistd.h>
@@ -17,6 +22,7 @@
 
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
 
 namespace oris::rig {
@@ -48,7 +54,7 @@ void check_obj_syntax(const std::filesystem::path& file, const std::string& name
     std::ifstream in(file);
     std::string line;
     int line_no = 0;
-    long vertices = 0;
+    long vertices = 0, faces = 0;
     while (std::getline(in, line)) {
         ++line_no;
         if (line.size() < 2) continue;
@@ -82,7 +88,59 @@ void check_obj_syntax(const std::filesystem::path& file, const std::string& name
             if (corners < 3)
                 throw IoError(name + ":" + std::to_string(line_no) +
                               ": a face needs at least 3 vertices");
+            ++faces;
         }
+    }
+    check_limit(Limit::MeshVertices, static_cast<double>(vertices), name);
+    check_limit(Limit::MeshFaces, static_cast<double>(faces), name);
+}
+
+// The vertex and face counts a PLY, OFF or binary STL header declares, checked against the limits
+// before OpenMesh reserves room for them (a header may declare billions).
+void check_declared_counts(const std::filesystem::path& file, const std::string& name, const std::string& ext) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return;  // OpenMesh reports it
+    auto check = [&](double vertices, double faces) {
+        check_limit(Limit::MeshVertices, vertices, name);
+        check_limit(Limit::MeshFaces, faces, name);
+    };
+    if (ext == ".ply") {
+        std::string line;
+        for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+            std::istringstream ss(line);
+            std::string tag, element;
+            double count = 0;
+            ss >> tag;
+            if (tag == "end_header") break;
+            if (tag != "element" || !(ss >> element >> count)) continue;
+            if (element == "vertex") check(count, 0);
+            if (element == "face") check(0, count);
+        }
+    } else if (ext == ".off") {
+        std::string line;
+        for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+            if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+            std::istringstream ss(line);
+            std::string first;
+            if (!(ss >> first)) continue;
+            if (first.find("OFF") != std::string::npos && !(ss >> first)) continue;
+            double vertices = 0, faces = 0;
+            std::istringstream counts(first + " " + std::string(std::istreambuf_iterator<char>(ss), {}));
+            if (counts >> vertices >> faces) check(vertices, faces);
+            break;
+        }
+    } else if (ext == ".stl") {
+        char header[84] = {};
+        if (!in.read(header, sizeof header)) return;
+        if (std::string_view(header, 5) == "solid") return;  // ASCII: bounded by the file's size
+        std::uint32_t triangles = 0;
+        std::memcpy(&triangles, header + 80, sizeof triangles);
+        check(3.0 * triangles, triangles);
+        std::error_code ec;
+        const auto size = std::filesystem::file_size(file, ec);
+        if (!ec && size < 84 + 50ull * triangles)
+            throw IoError(name + ": binary STL declares " + std::to_string(triangles) + " triangles but holds " +
+                          std::to_string((size - 84) / 50));
     }
 }
 
@@ -106,6 +164,7 @@ Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name,
         throw IoError(name + ": unsupported mesh format '" + ext +
                       "' (expected .obj, .ply, .off or .stl, optionally gzip-compressed as .obj.gz ...)");
     if (ext == ".obj") check_obj_syntax(file, name);
+    else check_declared_counts(file, name, ext);
 
     OMesh om;
     OpenMesh::IO::Options opt;
@@ -156,6 +215,7 @@ void gunzip_to(const std::filesystem::path& gz, const std::filesystem::path& out
         throw IoError(out.string() + ": cannot write a temporary file");
     }
     std::vector<char> buf(1 << 16);
+    double inflated = 0;
     for (;;) {
         const int n = gzread(in, buf.data(), static_cast<unsigned>(buf.size()));
         if (n < 0) {
@@ -165,6 +225,9 @@ void gunzip_to(const std::filesystem::path& gz, const std::filesystem::path& out
             throw IoError(gz.string() + ": not a valid gzip file (" + why + ")");
         }
         if (n == 0) break;
+        inflated += n;
+        if (!(inflated <= static_cast<double>(limit(Limit::FileBytes)))) gzclose(in);
+        check_limit(Limit::FileBytes, inflated, gz.string() + ": inflated");
         os.write(buf.data(), n);
     }
     int code = Z_OK;

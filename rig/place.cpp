@@ -268,7 +268,8 @@ std::vector<int> read_vertex_loop(const std::string& path) {
 }
 
 Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOptions& options) {
-    validate_landmarks(landmarks, input.vertex_count(), "landmarks");
+    const std::string& lm_where = options.landmarks_name;
+    validate_landmarks(landmarks, input.vertex_count(), lm_where);
     Placement out;
     Rig& rig = out.rig;
     Landmarks lm = landmarks;
@@ -282,21 +283,21 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     const dvec3 eyes = 0.5 * (P(36) + P(45));
     const dvec3 mouth = 0.5 * (P(48) + P(54));
     const double s = glm::length(P(45) - P(36));
-    if (!(s > 0)) throw InvalidInput("landmarks: eye corners 36 and 45 coincide");
+    if (!(s > 0)) throw InvalidInput(lm_where + ": eye corners 36 and 45 coincide");
     fr.x = glm::normalize(P(45) - P(36));
     dvec3 up(0.0, 1.0, 0.0);
     up -= glm::dot(up, fr.x) * fr.x;
     if (glm::length(up) < 0.5)
-        throw InvalidInput("landmarks: the eye corners 36 -> 45 run along the mesh's y axis; the mesh must be "
+        throw InvalidInput(lm_where + ": the eye corners 36 -> 45 run along the mesh's y axis; the mesh must be "
                            "+y up with the face toward +z");
     fr.y = glm::normalize(up);
     fr.z = glm::cross(fr.x, fr.y);
     fr.origin = mouth;
     if (glm::dot(eyes - mouth, fr.y) < 0.2 * s)
-        throw InvalidInput("landmarks: the eyes (36, 45) are not above the mouth (48, 54) along +y; the mesh "
+        throw InvalidInput(lm_where + ": the eyes (36, 45) are not above the mouth (48, 54) along +y; the mesh "
                            "must be +y up with the face toward +z");
     if (glm::dot(P(30) - eyes, fr.z) <= 0)
-        throw InvalidInput("landmarks: the nose tip (30) is not in front of the eyes along +z; is the mesh "
+        throw InvalidInput(lm_where + ": the nose tip (30) is not in front of the eyes along +z; is the mesh "
                            "facing -z, or are left and right swapped (36/45, 48/54)?");
     rig.frame = fr;
     rig.face_scale_mm = s;
@@ -386,7 +387,7 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     const double w0 = glm::length(P(54) - P(48));
     const double hout0 = glm::dot(P(51) - P(57), fr.y);
     if (!(hout0 > 0))
-        throw InvalidInput("landmarks: the upper lip top (51) is not above the lower lip bottom (57)");
+        throw InvalidInput(lm_where + ": the upper lip top (51) is not above the lower lip bottom (57)");
     auto& oo = rig.orbicularis;
     oo.centre = 0.5 * (P(62) + P(66));
     oo.semi_axes = {0.7 * w0, 0.75 * hout0, 0.5 * w0};

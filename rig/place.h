@@ -24,6 +24,8 @@ struct PlaceOptions {
     //! otherwise the line is traced through the inner-lip landmarks 60-67.
     std::optional<std::vector<int>> lip_line;
     double jaw_max_angle_deg = 20.0;
+    //! Names the landmarks in messages: the landmark file's path.
+    std::string landmarks_name = "landmarks";
 };
 
 struct Placement {

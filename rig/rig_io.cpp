@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <fstream>
 #include <set>
+#include <system_error>
 
 #include <nlohmann/json.hpp>
 
@@ -52,7 +55,9 @@ struct Field {
         return v;
     }
     int integer() const {
-        if (!j.is_number_integer()) fail("expected an integer, got " + j.dump());
+        if (!j.is_number_integer() || j.get<std::int64_t>() < std::numeric_limits<int>::min() ||
+            j.get<std::int64_t>() > std::numeric_limits<int>::max())
+            fail("expected an integer, got " + j.dump().substr(0, 40));
         return j.get<int>();
     }
     std::string string() const {
@@ -455,6 +460,9 @@ RiggedFace load_rigged_face(const std::filesystem::path& rig_path) {
     rf.rig = read_rig(rig_path);
     std::filesystem::path mp = rf.rig.mesh_path;
     if (mp.is_relative()) mp = rig_path.parent_path() / mp;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(mp, ec))
+        throw IoError(rig_path.string() + ": mesh.path: " + mp.string() + ": no such mesh file");
     const Mesh original = read_mesh(mp, rf.rig.unit);
     rf.mesh = apply_lip_cut(original, rf.rig);
     return rf;

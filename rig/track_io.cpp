@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
+#include <limits>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -25,10 +28,17 @@ double finite(double v, const std::string& field) {
 template <class T>
 T get(const nlohmann::json& j, const char* key, const std::string& where) {
     if (!j.contains(key)) throw InvalidInput(where + "." + key + ": missing");
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+        // an integer that fits: a float or a huge integer is not cut down to one
+        const auto& v = j.at(key);
+        if (!v.is_number_integer() || v.template get<std::int64_t>() < std::numeric_limits<T>::min() ||
+            v.template get<std::int64_t>() > std::numeric_limits<T>::max())
+            throw InvalidInput(where + "." + key + ": expected an integer, got " + v.dump().substr(0, 40));
+    }
     try {
         return j.at(key).get<T>();
     } catch (const nlohmann::json::exception&) {
-        throw InvalidInput(where + "." + key + ": wrong type (" + j.at(key).dump() + ")");
+        throw InvalidInput(where + "." + key + ": wrong type (" + j.at(key).dump().substr(0, 40) + ")");
     }
 }
 

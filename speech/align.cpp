@@ -62,14 +62,6 @@ fs::path temp_path(const std::string& suffix) {
     return name;
 }
 
-struct TempFile {
-    fs::path path;
-    ~TempFile() {
-        std::error_code ignored;
-        fs::remove(path, ignored);
-    }
-};
-
 struct Decoder {
     cmd_ln_t* config = nullptr;
     ps_decoder_t* ps = nullptr;
@@ -278,9 +270,9 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
         std::snprintf(b, sizeof b, "w%zu_%zu_%zu", w, v, k);
         return std::string(b);
     };
-    TempFile dict_file{temp_path(".dict")};
+    const TemporaryFile dict_file(temp_path(".dict"), ".dict");  // removed on return and on Ctrl-C
     {
-        std::ofstream d(dict_file.path);
+        std::ofstream d(dict_file.path());
         auto upper = [](std::string p) {
             for (auto& c : p) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
             return p;
@@ -294,12 +286,12 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
                     tokens.push_back({w, v, prons[w][v][k]});
                 }
         d << "sil SIL\n";
-        if (!d) throw IoError(dict_file.path.string() + ": cannot write the phone dictionary");
+        if (!d) throw IoError(dict_file.path().string() + ": cannot write the phone dictionary");
     }
     out.audio_s = static_cast<double>(samples.size()) / kAlignSampleRate;
     const auto audio = dithered(samples);
     if (!text) {
-        Decoder free_dec = make_decoder(options, dict_file.path, kPhoneLoopBeam, kPhoneLoopBeam,
+        Decoder free_dec = make_decoder(options, dict_file.path(), kPhoneLoopBeam, kPhoneLoopBeam,
                                         kPhoneLoopWeight);
         if (ps_set_allphone_file(free_dec.ps, "allphone", options.phone_lm.c_str()) < 0)
             throw IoError(options.phone_lm.string() + ": cannot load the phone language model");
@@ -321,7 +313,7 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
         g << " )";
     }
     g << " [ sil ];\n";
-    Decoder dec = make_decoder(options, dict_file.path, kAlignBeam, kAlignWordBeam, "6.5");
+    Decoder dec = make_decoder(options, dict_file.path(), kAlignBeam, kAlignWordBeam, "6.5");
     if (ps_set_jsgf_string(dec.ps, "align", g.str().c_str()) < 0)
         throw IoError("pocketsphinx: cannot build the phone grammar for --text");
     const Decoded forced = decode(dec, "align", audio);

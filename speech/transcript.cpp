@@ -8,6 +8,7 @@
 #include "speech/phonemes.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
 #include "rig/vocab/format.h"
 
@@ -102,8 +103,11 @@ void map_run(const std::vector<Raw>& run,
 }
 
 void check_times(const std::vector<Raw>& raws, const std::string& name) {
+    check_limit(Limit::TranscriptEntries, static_cast<double>(raws.size()), name);
     for (std::size_t i = 0; i < raws.size(); ++i) {
         const Raw& r = raws[i];
+        check_limit(Limit::TranscriptSeconds, r.end, raw_where(name, r));
+        check_limit(Limit::StringBytes, static_cast<double>(r.label.size()), raw_where(name, r) + ": label");
         if (r.start < 0) throw InvalidInput(raw_where(name, r) + ": negative start time");
         if (r.end < r.start)
             throw InvalidInput(raw_where(name, r) + ": end " + std::to_string(r.end) +
@@ -246,6 +250,7 @@ PhonemeTimeline parse_transcript(const std::string& text,
     RawTranscript raw = formats::codec(format).read(text, name);
     check_times(raw.phones, name);
     if (raw.words) check_times(*raw.words, name);
+    if (raw.end) check_limit(Limit::TranscriptSeconds, *raw.end, name + ": end");
     const std::optional<PhoneSet> set = options.phone_set ? options.phone_set : raw.declared_set;
 
     PhonemeTimeline tl;
@@ -301,6 +306,7 @@ std::string read_text(const std::filesystem::path& path) {
     for_each_line(path, "cannot open the transcript", [&](const std::string& line, int) {
         text += line;
         text += '\n';
+        check_limit(Limit::FileBytes, static_cast<double>(text.size()), path.string());
     });
     return text;
 }

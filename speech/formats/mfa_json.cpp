@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/json_io.h"
 #include "rig/vocab/text.h"
 #include "speech/formats/formats.h"
 
@@ -55,12 +56,7 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 }  // namespace
 
 RawTranscript read_json(const std::string& text, const std::string& name) {
-    json j;
-    try {
-        j = json::parse(text);
-    } catch (const json::parse_error& e) {
-        throw IoError(name + ": not valid JSON: " + e.what());
-    }
+    const json j = jsonio::parse_text<json>(text, name);
     if (j.is_object() && j.contains("mouthCues")) return read_rhubarb_cues(j, name);  // Rhubarb Lip Sync
     RawTranscript out;
     if (!j.is_object() || !j.contains("tiers") || !j.at("tiers").is_object())

@@ -110,6 +110,24 @@ TEST_P(AuthorTest, OneEntryPerLibraryEntryWithValidPngs) {
     EXPECT_EQ(images, 2 * kEntries);  // front and profile
 }
 
+// Names from input files (library path, rig id, entry names, reasons) are text, never markup.
+TEST_P(AuthorTest, HostileNamesAreEscaped) {
+    const std::string hostile = "<script>alert('x')</script>";
+    auto face = rigged(GetParam());
+    face.rig.id = hostile;
+    auto v = validate_library(built(GetParam()).library, face, kFitToleranceMm);
+    ASSERT_GE(v.verdicts.size(), 2u);
+    v.verdicts[0].name = hostile;
+    v.verdicts[1].checked = false;
+    v.verdicts[1].why = "source " + hostile + " & \"quoted\"";
+    const std::string p = validation_report_html(v, hostile + ".json", face, kWidth, kHeight);
+    EXPECT_EQ(p.find("<script"), std::string::npos);
+    EXPECT_EQ(p.find("alert('x')"), std::string::npos);
+    EXPECT_GE(count(p, "&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;"), 4u);  // title, library, rig, entry
+    EXPECT_NE(p.find("source &lt;script&gt;"), std::string::npos);
+    EXPECT_NE(p.find("&amp; &quot;quoted&quot;"), std::string::npos);
+}
+
 TEST_P(AuthorTest, TheSameInputsGiveTheSameBytes) {
     EXPECT_EQ(page(GetParam()), page(GetParam()));
 }

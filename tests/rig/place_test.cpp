@@ -164,5 +164,23 @@ TEST(PlaceErrors, MissingLandmarkAndMirroredFacesAreRefused) {
     EXPECT_THROW(place_rig(mesh, lm, po), InvalidInput);
 }
 
+// The defect of issue 16: landmarks that all coincide were refused without naming the file.
+TEST(PlaceErrors, CoincidentLandmarksAreRefusedNamingTheFile) {
+    const auto dir = test::samples() / "mediapipe";
+    const Mesh mesh = read_mesh(dir / "canonical_face_model_open_mouth.obj", parse_unit("cm"));
+    Landmarks all_one;
+    all_one.vertex.fill(7);
+    PlaceOptions po;
+    po.landmarks_name = "same_point_landmarks.json";
+    try {
+        place_rig(mesh, all_one, po);
+        FAIL() << "expected InvalidInput";
+    } catch (const InvalidInput& e) {
+        const std::string m = e.what();
+        EXPECT_EQ(m.rfind("same_point_landmarks.json: ", 0), 0u) << m;
+        EXPECT_NE(m.find("coincide"), std::string::npos) << m;
+    }
+}
+
 }  // namespace
 }  // namespace oris::rig

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rig/vocab/limits.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -288,6 +290,31 @@ TEST(Transcript, MalformedFilesNameTheLine) {
                   .find("mouthCues[0].value: missing"),
               std::string::npos);
     EXPECT_THROW(read_transcript(data("no_such_file.lab")), IoError);
+}
+
+// The defect of issue 16: a GRID end time of 99999999999999999999 made `oris animate` fail with
+// std::bad_alloc and no file name. Times, entries and labels are bounded (rig/vocab/limits.h).
+TEST(Transcript, HugeTimesEntriesAndDepthAreRefusedNamingTheFile) {
+    const std::string m = error_of([] { read_transcript(data("huge_end.align")); });
+    EXPECT_NE(m.find("huge_end.align:2: end time of a transcript, in seconds, is too large"), std::string::npos) << m;
+    EXPECT_NE(m.find("--limit transcript-seconds=N"), std::string::npos) << m;
+    const auto parse = [](const std::string& text, TranscriptFormat f) {
+        return error_of([&] { parse_transcript(text, "x", f); });
+    };
+    EXPECT_NE(parse("0 1e30 AA\n", TranscriptFormat::Tsv).find("x:1: end time"), std::string::npos);
+    EXPECT_NE(parse(R"({"tiers": {"phones": {"entries": [[0, 1e30, "AA"]]}}})", TranscriptFormat::MfaJson)
+                  .find("x: tiers.phones.entries[0]"),
+              std::string::npos);
+    EXPECT_NE(parse(std::string(100000, '[') + std::string(100000, ']'), TranscriptFormat::MfaJson)
+                  .find("x: JSON nested deeper than"),
+              std::string::npos);
+    EXPECT_NE(parse("0 0.1 " + std::string(5000, 'a') + "\n", TranscriptFormat::Tsv).find("x:1: label"),
+              std::string::npos);
+    const auto before = limit(Limit::TranscriptEntries);
+    set_limit(Limit::TranscriptEntries, 2);
+    const std::string many = parse("0 0.1 AA\n0.1 0.2 B\n0.2 0.3 AA\n", TranscriptFormat::Tsv);
+    set_limit(Limit::TranscriptEntries, before);
+    EXPECT_NE(many.find("x: entries of a transcript is 3, above the limit of 2"), std::string::npos) << many;
 }
 
 TEST(Transcript, SilenceOnly) {

@@ -1,0 +1,33 @@
+#pragma once
+//! \file Every reader of a file (or option) a user hands oris, as the fuzz targets and the
+//! fuzz regression test call it: one entry per reader, fed a path.
+//!
+//! The contract each reader is held to: it returns, or it throws oris::InvalidInput or
+//! oris::IoError whose message names the file (or the option). Anything else (another exception,
+//! a crash, a sanitizer report, a hang) is a defect.
+
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace oris::fuzz {
+
+struct Reader {
+    std::string_view name;  //!< the fuzz target is fuzz_<name>
+    std::string_view ext;   //!< the extension the input is written with (selects the format)
+    //! Reads `path`; returns the name its error messages must contain.
+    std::string (*read)(const std::filesystem::path& path);
+};
+
+std::span<const Reader> readers();
+const Reader* find_reader(std::string_view name);
+
+enum class Outcome { Accepted, Refused };
+
+//! Feeds `path` to `reader`. \throw std::logic_error describing the defect when the reader
+//! throws anything but oris::InvalidInput / oris::IoError, or a message that does not name the
+//! file.
+Outcome feed(const Reader& reader, const std::filesystem::path& path);
+
+}  // namespace oris::fuzz

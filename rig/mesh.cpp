@@ -8,6 +8,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -95,6 +96,13 @@ void check_obj_syntax(const std::filesystem::path& file, const std::string& name
     check_limit(Limit::MeshFaces, static_cast<double>(faces), name);
 }
 
+bool has_off_comments(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    for (std::string line; std::getline(in, line);)
+        if (line.find('#') != std::string::npos) return true;
+    return false;
+}
+
 // The vertex and face counts a PLY, OFF or binary STL header declares, checked against the limits
 // before OpenMesh reserves room for them (a header may declare billions).
 void check_declared_counts(const std::filesystem::path& file, const std::string& name, const std::string& ext) {
@@ -117,18 +125,36 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
             if (element == "face") check(0, count);
         }
     } else if (ext == ".off") {
+        // OpenMesh's OFF reader misreads anything irregular (a comment line is taken for data, a
+        // bad header takes seconds to refuse): the header is checked here, and comments are
+        // stripped before OpenMesh sees the file (read_plain_mesh).
         std::string line;
-        for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+        int line_no = 0, seen = 0;
+        while (std::getline(in, line)) {
+            ++line_no;
             if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
             std::istringstream ss(line);
-            std::string first;
-            if (!(ss >> first)) continue;
-            if (first.find("OFF") != std::string::npos && !(ss >> first)) continue;
-            double vertices = 0, faces = 0;
-            std::istringstream counts(first + " " + std::string(std::istreambuf_iterator<char>(ss), {}));
-            if (counts >> vertices >> faces) check(vertices, faces);
-            break;
+            std::vector<std::string> toks;
+            for (std::string t; ss >> t;) toks.push_back(t);
+            if (toks.empty()) continue;
+            if (seen++ == 0 && toks[0].size() >= 3 && toks[0].compare(toks[0].size() - 3, 3, "OFF") == 0) {
+                toks.erase(toks.begin());
+                if (toks.empty()) continue;
+                if (toks[0] == "BINARY") return;  // binary OFF: counts follow as integers
+            }
+            double vertices = -1, faces = -1;
+            auto number = [](const std::string& t, double& v) {
+                char* end = nullptr;
+                v = std::strtod(t.c_str(), &end);
+                return end && *end == '\0' && v >= 0 && v == std::floor(v);
+            };
+            if (toks.size() < 2 || !number(toks[0], vertices) || !number(toks[1], faces))
+                throw IoError(name + ":" + std::to_string(line_no) +
+                              ": expected the OFF counts 'vertices faces edges', got '" + line + "'");
+            check(vertices, faces);
+            return;
         }
+        throw IoError(name + ": no OFF header (expected 'OFF' and the counts 'vertices faces edges')");
     } else if (ext == ".stl") {
         char header[84] = {};
         if (!in.read(header, sizeof header)) return;
@@ -165,6 +191,20 @@ Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name,
                       "' (expected .obj, .ply, .off or .stl, optionally gzip-compressed as .obj.gz ...)");
     if (ext == ".obj") check_obj_syntax(file, name);
     else check_declared_counts(file, name, ext);
+    if (ext == ".off" && has_off_comments(file)) {
+        // an OFF file with '#' comments is read from a copy without them (OpenMesh takes them for data)
+        static std::atomic<unsigned> stripped{0};
+        TemporaryFile tmp(std::filesystem::temp_directory_path() / ("oris-off-" + std::to_string(::getpid()) + "-" +
+                                                                    std::to_string(stripped++) + ".tmp"),
+                          ".off");
+        {
+            std::ifstream in(file, std::ios::binary);
+            std::ofstream out(tmp.path(), std::ios::binary);
+            for (std::string line; std::getline(in, line);) out << line.substr(0, line.find('#')) << '\n';
+            if (!out.flush()) throw IoError(tmp.path().string() + ": cannot write a temporary file");
+        }
+        return read_plain_mesh(tmp.path(), name, ext, unit);
+    }
 
     OMesh om;
     OpenMesh::IO::Options opt;

@@ -7,6 +7,7 @@
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
+#include "rig/vocab/limits.h"
 #include "speech/formats/formats.h"
 
 namespace oris::speech::formats {
@@ -172,8 +173,11 @@ RawTranscript read_textgrid(const std::string& text, const std::string& name) {
         return empty;  // a TextGrid without tiers
     }
     const auto [tier_count_d, tier_line] = num("number of tiers");
+    // range first: casting a double beyond int's range is undefined behaviour
+    if (!(tier_count_d >= 0 && tier_count_d <= 1e6))
+        throw InvalidInput(where(name, tier_line) + ": number of tiers: expected a count");
     const int tier_count = static_cast<int>(tier_count_d);
-    if (tier_count < 0 || tier_count != tier_count_d)
+    if (tier_count != tier_count_d)
         throw InvalidInput(where(name, tier_line) + ": number of tiers: expected a count");
     RawTranscript out;
     out.end = file_end;
@@ -185,8 +189,12 @@ RawTranscript read_textgrid(const std::string& text, const std::string& name) {
         num("tier xmin");
         num("tier xmax");
         const auto [count_d, count_line] = num("interval count");
+        if (!(count_d >= 0 && count_d <= static_cast<double>(limit(Limit::TranscriptEntries))))
+            throw InvalidInput(where(name, count_line) + ": expected an interval count of at most " +
+                               std::to_string(limit(Limit::TranscriptEntries)) +
+                               " (raise it with `oris --limit transcript-entries=N`)");
         const int count = static_cast<int>(count_d);
-        if (count < 0 || count != count_d)
+        if (count != count_d)
             throw InvalidInput(where(name, count_line) + ": expected an interval count");
         std::vector<Raw> items;
         for (int i = 0; i < count; ++i) {

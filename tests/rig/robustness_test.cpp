@@ -138,6 +138,20 @@ TEST(Limits, MeshHeadersDeclaringHugeCountsAreRefused) {
     EXPECT_NE(m.find("declares 16 triangles but holds 0"), std::string::npos) << m;
 }
 
+// OpenMesh's OFF reader took '#' comments for data (a tetrahedron read as 10 vertices, or
+// refused after seconds of work): comments are stripped first, a bad header named by line.
+TEST(MeshReaders, OffCommentsAreStrippedAndBadHeadersNamed) {
+    const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    const auto commented = write_text("commented.off", "OFF\n# a tetrahedron\n4 4 0 # counts\n" + body + "# end\n");
+    const auto m = rig::read_mesh(commented, rig::parse_unit("cm"));
+    EXPECT_EQ(m.vertex_count(), 4);
+    EXPECT_EQ(m.faces.size(), 4u);
+    EXPECT_EQ(m.source, commented.string());
+    const auto bad = write_text("bad_header.off", "OFF\nabc\n" + body);
+    const std::string e = message_of([&] { (void)rig::read_mesh(bad, rig::parse_unit("cm")); });
+    EXPECT_EQ(e.rfind(bad.string() + ":2: expected the OFF counts", 0), 0u) << e;
+}
+
 // A writer killed by a signal in the middle of writing: the previous file is untouched and no
 // temporary is left (the registry of rig/vocab/atomic_file.h removes it in the signal handler).
 TEST(Interrupts, AWriterKilledMidWriteLeavesThePreviousFileAndNoTemporary) {

@@ -7,5 +7,7 @@ oris_add_module(author
     refit.cpp
     validate.cpp
     report_html.cpp
+    eval_scans.cpp
+    calibrate.cpp
   PUBLIC oris::fit oris::library oris::media oris::render oris::rig oris::speech)
 target_compile_options(oris_author PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

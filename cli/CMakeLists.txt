@@ -10,7 +10,9 @@ add_executable(oris
   cmd_fit.cpp
   cmd_library.cpp
   cmd_animate.cpp
-  cmd_speech.cpp)
+  cmd_speech.cpp
+  cmd_eval_scans.cpp
+  cmd_rig_calibrate.cpp)
 target_link_libraries(oris PRIVATE
   oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media oris::author
   oris::produce

@@ -14,7 +14,7 @@ void add_rig_command(CLI::App& app, Report& report) {
     auto* place = rig_cmd->add_subcommand("place", "place the 25 muscles and the jaw on a mesh from its landmarks");
     struct Opts {
         std::string mesh, landmarks, out, unit = "cm", lip_line, id;
-        double jaw_deg = 20.0;
+        double jaw_deg = rig::PlaceOptions{}.jaw_max_angle_deg;
     };
     auto o = std::make_shared<Opts>();
     place->add_option("--mesh", o->mesh, "face mesh (OBJ, PLY, OFF, STL)")->required()->check(CLI::ExistingFile);

@@ -8,6 +8,7 @@ oris_add_module(fit
     fit_track.cpp
     viseme_targets.cpp
     activation_track_io.cpp
+    calibrate.cpp
   PUBLIC oris::rig
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 # Third-party headers are SYSTEM so their warnings are not ours (Ceres, and Eigen under it).

@@ -26,7 +26,7 @@ LipModel make_lip_model(const rig::Deformer& deformer) {
     }
     // Restrict each linear speech function's sparse basis to the landmark vertices (several
     // landmarks may share a vertex, so every match is taken).
-    for (int id = kOrbicularisOrisId; id < kParamCount; ++id) {
+    for (int id = kJawId; id < kParamCount; ++id) {
         const auto& B = deformer.basis(id);
         for (std::size_t j = 0; j < B.vertex.size(); ++j)
             for (int k = 0; k < kMouthPointCount; ++k)

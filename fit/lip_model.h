@@ -23,7 +23,7 @@ inline constexpr int kParamCount = kSpeechActuatorCount;  //!< ids 0-11 (jaw fir
 struct LandmarkBasis {
     glm::dvec3 rest{0.0};    //!< rest position: the reference of the relative dimensions
     glm::dvec3 offset{0.0};  //!< fixed displacement of the non-speech actuators (with_fixed)
-    std::array<glm::dvec3, kParamCount> basis{};  //!< mm at c = 1; [0] is zero (jaw is not linear)
+    std::array<glm::dvec3, kParamCount> basis{};  //!< mm at c = 1; [0]: the jaw's linear narrowing
     double jaw_weight = 0;
 };
 

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/landmarks68.h"
 #include "rig/vocab/math.h"
 
 namespace oris::rig {
@@ -51,12 +52,35 @@ glm::dvec3 sphincter_displacement(const Sphincter& oo, const Frame& frame, const
     const glm::dvec3 n = q / oo.semi_axes;
     const double rho2 = glm::dot(n, n);
     if (rho2 >= 1) return glm::dvec3(0.0);
-    const double w = (1 - rho2) * (1 - rho2);  // w = P = (1 - rho^2)^2, C1 at the edge
+    // w = (1 - rho^2)^2, C1 at the edge; with a plateau rho_p, full inside rho_p and a smoothstep
+    // down to 0 at the edge (docs/model.md 3). Either way largest at the centre, 0 on the surface.
+    const double w = oo.plateau > 0 ? smoothstep(1.0, oo.plateau, std::sqrt(rho2)) : (1 - rho2) * (1 - rho2);
     const double r = std::sqrt(q.x * q.x + q.y * q.y);
     const double S = smoothstep(oo.shield_mm, 1.2 * oo.shield_mm, r);  // shield: 0 for r <= b
     const glm::dvec3 draw = -oo.draw_gain * w * S * (q.x * frame.x + q.y * frame.y);
     const glm::dvec3 pucker = oo.protrusion_mm * w * frame.z;
     return draw + pucker;
+}
+
+double rest_mouth_half_width(const Rig& rig, const std::vector<glm::dvec3>& rest) {
+    const int a = rig.landmarks[lm68::kOuterCornerR], b = rig.landmarks[lm68::kOuterCornerL];
+    if (a < 0 || b < 0 || static_cast<std::size_t>(std::max(a, b)) >= rest.size()) return 0;
+    return 0.5 * glm::length(rest[static_cast<std::size_t>(b)] - rest[static_cast<std::size_t>(a)]);
+}
+
+glm::dvec3 jaw_narrowing_displacement(const Jaw& jaw, const Frame& fr, double half, const glm::dvec3& p0) {
+    if (!(jaw.narrowing_mm > 0) || !(half > 0)) return glm::dvec3(0.0);
+    const glm::dvec3 q = p0 - fr.origin;
+    const double x = glm::dot(q, fr.x), y = glm::dot(q, fr.y);
+    const double R = jaw.narrowing_radius_mm;
+    const double ax = std::abs(x);
+    // Full at the corners, falling linearly to 0 at the midline (the lips compress evenly), and
+    // smoothly to 0 within R beyond the corners and above or below the mouth line.
+    const double across = ax <= half ? ax / half : 1.0 - smoothstep(half, half + R, ax);
+    const double along = 1.0 - smoothstep(0.0, R, std::abs(y));
+    const double w = across * along;
+    if (w <= 0) return glm::dvec3(0.0);
+    return (-jaw.narrowing_mm * w * (x < 0 ? -1.0 : 1.0)) * fr.x;
 }
 
 Deformer::Deformer(const Rig& rig, const Mesh& rest) : rig_(&rig), rest_(rest.positions) {
@@ -75,6 +99,12 @@ Deformer::Deformer(const Rig& rig, const Mesh& rest) : rig_(&rig), rest_(rest.po
             }
         }
     };
+    // The jaw's linear part, its narrowing field (docs/model.md 4); the eyes do not move.
+    const double half = rest_mouth_half_width(rig, rest_);
+    add(kJawId, [&](std::size_t v) {
+        return rig.labels.region[v] == 3 ? glm::dvec3(0.0)
+                                         : jaw_narrowing_displacement(rig.jaw, rig.frame, half, rest_[v]);
+    });
     add(kOrbicularisOrisId, [&](std::size_t v) {
         return rig.labels.excluded[v] ? glm::dvec3(0.0) : sphincter_displacement(rig.orbicularis, rig.frame, rest_[v]);
     });
@@ -111,7 +141,7 @@ glm::dvec3 Deformer::jaw_displacement(const glm::dvec3& p0, double w, double c) 
 void Deformer::pose(const Activations& in, std::vector<glm::dvec3>& out) const {
     const Activations a = clamped(in);
     out = rest_;
-    for (int id = 1; id < kActuatorCount; ++id) {
+    for (int id = 0; id < kActuatorCount; ++id) {  // the jaw's narrowing is linear too
         const double c = a[id];
         if (c == 0) continue;
         const auto& B = basis_[static_cast<std::size_t>(id)];

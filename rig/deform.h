@@ -29,6 +29,14 @@ glm::dvec3 linear_muscle_displacement(const LinearMuscle& m, const glm::dvec3& p
 //! Displacement of the orbicularis oris at unit contraction (docs/model.md 3).
 glm::dvec3 sphincter_displacement(const Sphincter& oo, const Frame& frame, const glm::dvec3& p0);
 
+//! Half the rest mouth width |P54 - P48| / 2 (0 if a corner landmark is missing).
+double rest_mouth_half_width(const Rig& rig, const std::vector<glm::dvec3>& rest);
+
+//! The jaw's narrowing at unit contraction (docs/model.md 4): toward the midline along the frame's
+//! x, jaw.narrowing_mm at the corners (|x| = half), linear to 0 at the midline, fading within
+//! jaw.narrowing_radius_mm beyond the corners and above and below the mouth line.
+glm::dvec3 jaw_narrowing_displacement(const Jaw& jaw, const Frame& frame, double half_width, const glm::dvec3& p0);
+
 class Deformer {
 public:
     //! Precomputes every actuator's sparse basis. \pre mesh is the rig's (cut) rest mesh.
@@ -43,7 +51,8 @@ public:
     //! Each contraction clamped into its actuator's range.
     Activations clamped(const Activations& a) const;
 
-    //! Basis of actuator `id` (1..25); the jaw (0) is not linear and has none.
+    //! Basis of actuator `id`; for the jaw (0) its linear narrowing field only (the rotation is
+    //! evaluated per pose, jaw_displacement).
     const SparseBasis& basis(int id) const { return basis_[static_cast<std::size_t>(id)]; }
     const Jaw& jaw() const { return rig_->jaw; }
     const std::vector<glm::dvec3>& rest() const { return rest_; }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <sstream>
 
@@ -62,12 +63,40 @@ const TemplateMuscle kTemplate[] = {
     {"secondary_frontalis", {-0.584, 3.052, 8.055}, {-0.991, 4.862, 8.093}, 0.1, 4.8, 45, 1.0, 0, 0, LipSide::Upper},
     {"mentalis", {-0.50, -4.90, 8.35}, {-0.35, -3.90, 8.50}, -1, 0, 30, 0, 1.4, 0.03, LipSide::Lower},
 };
+// The default template's gains, in units of the face scale, calibrated on the ICT Face Model's
+// light-stage shapes with the ARKit map (`oris rig calibrate`, docs/model.md 6.6; samples/ict).
+// In kTemplate order; 0 = no matching shape, the gain stays Waters' (capped) or the design value.
+constexpr double kCalibratedGainFaceScale[] = {
+    0.1279,  // risorius (mouthStretch)
+    0.0586,  // depressor labii (mouthLowerDown)
+    0.0724,  // levator labii superioris (mouthUpperUp)
+    0.1722,  // zygomatic major (mouthSmile)
+    0.0361,  // triangularis (mouthFrown)
+    0.1848,  // LLSAN (noseSneer)
+    0.0613,  // frontalis inner (browInnerUp)
+    0.0,     // frontalis middle: no matching shape
+    0.0917,  // frontalis outer (browOuterUp)
+    0.0542,  // corrugator (browDown)
+    0.0,     // secondary frontalis: no matching shape
+    0.1060,  // mentalis (mouthShrugLower)
+};
+static_assert(std::size(kCalibratedGainFaceScale) == std::size(kTemplate));
 // Waters' gains at c = clampv are large for some muscles (up to 0.28 s for the angular
 // depressor, a corner drop of a quarter of the eye distance); cap them to keep poses plausible.
 constexpr double kMaxGainFaceScale = 0.10;
 constexpr double kOvershootMargin = 0.60;  // gain < 0.60 Rs < 0.64 Rs (docs/model.md 2.3)
 constexpr double kCornerRadiusFaceScale = 0.05;  // G ramps within 0.05 s of the corners
 constexpr dvec3 kWatersJawPivot{0.0, -1.0, 2.0};
+// The sphincter's and jaw's template values in face-scale units (docs/model.md 3, 4).
+// Calibrated like the gains (docs/model.md 6.6); before calibration: k_in 1, k_pr 0.07 s, no
+// plateau, kappa 1/2 (the label), no narrowing, 20 degrees.
+constexpr double kSphincterDrawGain = 0.1389;
+constexpr double kSphincterProtrusionFaceScale = 0.1004;
+constexpr double kSphincterPlateau = 0.844;
+constexpr double kJawCornerWeight = 0.604;
+constexpr double kJawNarrowingFaceScale = 0.0190;
+constexpr double kJawNarrowingRadiusFaceScale = 0.25;
+constexpr double kJawCornerRadiusFaceScale = 0.10;  // the outer corners' share of the jaw (docs/model.md 4)
 
 // ---- similarity transform (Umeyama) and Shepard correction --------------------------------
 struct Similarity {
@@ -267,6 +296,58 @@ std::vector<int> read_vertex_loop(const std::string& path) {
     return loop;
 }
 
+JawWeightField::JawWeightField(const Rig& rig, const Mesh& rest)
+    : frame_(rig.frame), centre_(rig.orbicularis.centre), pivot_(rig.jaw.pivot), s_(rig.face_scale_mm) {
+    const auto& lm = rig.landmarks;
+    auto P = [&](int point) { return rest.positions[static_cast<std::size_t>(lm[point])]; };
+    xj_ = (lm.has(lm68::kJawR) && lm.has(lm68::kJawL))
+              ? 0.5 * std::abs(glm::dot(P(lm68::kJawL) - P(lm68::kJawR), frame_.x))
+              : 0.6 * s_;
+    chin_ = P(lm68::kChin);
+    corner_r_ = P(lm68::kOuterCornerR);
+    corner_l_ = P(lm68::kOuterCornerL);
+}
+
+double JawWeightField::corner_proximity(const glm::dvec3& p) const {
+    const double d = std::min(glm::length(p - corner_r_), glm::length(p - corner_l_));
+    return 1.0 - smoothstep(0.0, kJawCornerRadiusFaceScale * s_, d);
+}
+
+double JawWeightField::falloff(const glm::dvec3& p) const {
+    const double x = std::abs(glm::dot(p - centre_, frame_.x));
+    const double lateral = std::cos(std::numbers::pi / 2 * std::min(1.0, x / xj_));
+    const double below_chin = glm::dot(chin_ - p, frame_.y);
+    const double fade = 1.0 - smoothstep(0.0, 0.3 * s_, below_chin);
+    const double front = smoothstep(0.0, 0.3 * s_, glm::dot(p - pivot_, frame_.z));
+    return lateral * fade * front;
+}
+
+double JawWeightField::carried(double lower, double corner_proximity, double kappa) {
+    // The label is 1/2 at the corners; the jaw's corner weight kappa replaces that value
+    // (piecewise linear in the label, so 0 and 1 stay 0 and 1).
+    const double label = lower <= 0.5 ? 2 * kappa * lower : kappa + (1 - kappa) * (2 * lower - 1);
+    return std::max(label, kappa * corner_proximity);
+}
+
+void compute_jaw_weights(Rig& rig, const Mesh& mesh) {
+    auto& jaw = rig.jaw;
+    const JawWeightField field(rig, mesh);
+    jaw.weight_vertices.clear();
+    jaw.weight_values.clear();
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+        const double lower = rig.labels.lower[static_cast<std::size_t>(v)];
+        const glm::dvec3& p = mesh.positions[static_cast<std::size_t>(v)];
+        const double near_corner = field.corner_proximity(p);
+        if (lower <= 0 && near_corner <= 0) continue;
+        if (rig.labels.region[static_cast<std::size_t>(v)] == 3) continue;  // never the eyes
+        const double w = JawWeightField::carried(lower, near_corner, jaw.corner_weight) * field.falloff(p);
+        if (w > 1e-9) {
+            jaw.weight_vertices.push_back(v);
+            jaw.weight_values.push_back(std::min(1.0, w));
+        }
+    }
+}
+
 Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOptions& options) {
     validate_landmarks(landmarks, input.vertex_count(), "landmarks");
     Placement out;
@@ -347,7 +428,8 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
             skin.tris.push_back(t);
 
     // 4. Linear muscles, ids 2..25 as (l, r) pairs.
-    for (const auto& tm : kTemplate) {
+    for (std::size_t ti = 0; ti < std::size(kTemplate); ++ti) {
+        const auto& tm = kTemplate[ti];
         for (int side = 0; side < 2; ++side) {  // 0: left (x > 0, mirrored), 1: right (template)
             const dvec3 flip = side == 0 ? dvec3(-1, 1, 1) : dvec3(1, 1, 1);
             LinearMuscle m;
@@ -374,7 +456,8 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
             } else {
                 gain = tm.gain_s * s;
             }
-            gain = std::min({gain, kMaxGainFaceScale * s, kOvershootMargin * rs});
+            gain = kCalibratedGainFaceScale[ti] > 0 ? std::min(kCalibratedGainFaceScale[ti] * s, kOvershootMargin * rs)
+                                                    : std::min({gain, kMaxGainFaceScale * s, kOvershootMargin * rs});
             m.gain_mm = gain;
             m.clamp = {0.0, 1.0};
             m.lip_side = tm.lip_side;
@@ -391,36 +474,23 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     oo.centre = 0.5 * (P(62) + P(66));
     oo.semi_axes = {0.7 * w0, 0.75 * hout0, 0.5 * w0};
     oo.shield_mm = oo.semi_axes.y;
-    oo.draw_gain = 1.0;
-    oo.protrusion_mm = 0.07 * s;
+    oo.draw_gain = kSphincterDrawGain;
+    oo.protrusion_mm = kSphincterProtrusionFaceScale * s;
+    oo.plateau = kSphincterPlateau;
     oo.clamp = {0.0, 1.0};
 
     // 6. Jaw: pivot from the template, axis along x; weight = lower side x lateral fall-off,
     //    fading out below the chin and behind the pivot.
+    rig.landmarks = lm;
     auto& jaw = rig.jaw;
     jaw.pivot = map(kWatersJawPivot);
     jaw.axis = fr.x;
     jaw.max_angle_deg = options.jaw_max_angle_deg;
     jaw.clamp = {0.0, 1.0};
-    const double xj = (lm.has(lm68::kJawR) && lm.has(lm68::kJawL))
-                          ? 0.5 * std::abs(glm::dot(P(lm68::kJawL) - P(lm68::kJawR), fr.x))
-                          : 0.6 * s;
-    const dvec3 chin = P(lm68::kChin);
-    for (int v = 0; v < mesh.vertex_count(); ++v) {
-        const dvec3 p = mesh.positions[static_cast<std::size_t>(v)];
-        const double lower = rig.labels.lower[static_cast<std::size_t>(v)];
-        if (lower <= 0) continue;
-        const double x = std::abs(glm::dot(p - oo.centre, fr.x));
-        const double lateral = std::cos(std::numbers::pi / 2 * std::min(1.0, x / xj));
-        const double below_chin = glm::dot(chin - p, fr.y);
-        const double fade = 1.0 - smoothstep(0.0, 0.3 * s, below_chin);
-        const double front = smoothstep(0.0, 0.3 * s, glm::dot(p - jaw.pivot, fr.z));
-        const double w = lower * lateral * fade * front;
-        if (w > 1e-9) {
-            jaw.weight_vertices.push_back(v);
-            jaw.weight_values.push_back(std::min(1.0, w));
-        }
-    }
+    jaw.corner_weight = kJawCornerWeight;
+    jaw.narrowing_mm = kJawNarrowingFaceScale * s;
+    jaw.narrowing_radius_mm = kJawNarrowingRadiusFaceScale * s;
+    compute_jaw_weights(rig, mesh);
     // Closing range: a face modelled with its lips apart gets a jaw minimum below rest at which
     // the inner midline gap (openness, P62 - P66) just closes, so bilabials can close on it.
     {

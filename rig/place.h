@@ -23,7 +23,7 @@ struct PlaceOptions {
     //! Closed edge loop of ORIGINAL vertex ids along the lip contact (the --lip-line file);
     //! otherwise the line is traced through the inner-lip landmarks 60-67.
     std::optional<std::vector<int>> lip_line;
-    double jaw_max_angle_deg = 20.0;
+    double jaw_max_angle_deg = 22.37;  //!< calibrated on the ICT scans (docs/model.md 6.6)
 };
 
 struct Placement {
@@ -35,6 +35,30 @@ struct Placement {
 //! Builds the rig. \throw oris::InvalidInput naming what is wrong: a missing landmark, landmarks
 //! that do not form a face (mirrored, degenerate), no identifiable lip line.
 Placement place_rig(const Mesh& mesh, const Landmarks& landmarks, const PlaceOptions& options);
+
+//! The jaw's weight w_j = min(1, carried(lambda, kappa) * falloff(p)) (docs/model.md 4).
+class JawWeightField {
+public:
+    //! From the rig's frame, sphincter centre, pivot, face scale and landmarks 3, 13 and 8.
+    JawWeightField(const Rig& rig, const Mesh& rest);
+    //! lateral cosine x chin fade x front fade at rest position p.
+    double falloff(const glm::dvec3& p) const;
+    //! 1 at the outer mouth corners (48, 54), falling smoothly to 0 within 0.1 s of them.
+    double corner_proximity(const glm::dvec3& p) const;
+    //! How much of the jaw a vertex rides: the lower-lip label lambda with its corner value 1/2
+    //! replaced by kappa, and at least kappa x corner proximity (the outer corners, which the
+    //! label puts on the upper side, go with the jaw).
+    static double carried(double lower, double corner_proximity, double kappa);
+
+private:
+    Frame frame_;
+    glm::dvec3 centre_, pivot_, chin_{0.0}, corner_r_{0.0}, corner_l_{0.0};
+    double s_ = 0, xj_ = 0;
+};
+
+//! (Re)computes the jaw's sparse weight field w_j (docs/model.md 4) from the rig's labels,
+//! landmarks, sphincter centre, pivot and corner weight, on its rest (cut) mesh.
+void compute_jaw_weights(Rig& rig, const Mesh& rest);
 
 //! Reads a --lip-line file: whitespace-separated zero-based vertex ids, '#' starts a comment.
 //! \throw oris::IoError / oris::InvalidInput naming the file and line.

@@ -46,6 +46,9 @@ struct Sphincter {
     double shield_mm = 0;       //!< in-plane radius below which nothing is drawn in (= b)
     double draw_gain = 1.0;     //!< k_in, unitless; c * k_in <= 1 keeps vertices from crossing
     double protrusion_mm = 0;   //!< k_pr: forward motion at the centre when c = 1
+    //! rho_p: the weight is full (1) for rho <= rho_p and falls smoothly to 0 at rho = 1
+    //! (docs/model.md 3); 0 keeps the (1 - rho^2)^2 profile of rigs made before it existed.
+    double plateau = 0;
     std::array<double, 2> clamp{0.0, 1.0};
 };
 
@@ -58,6 +61,13 @@ struct Jaw {
     //! with the mouth a little open can still press its lips together (placement sets min to the
     //! value where the inner midline gap closes, so p/b/m can close on any face).
     std::array<double, 2> clamp{0.0, 1.0};
+    //! kappa: the jaw's weight at the mouth corners relative to the lower lip (docs/model.md 4);
+    //! the stored weights below already include it. 0.5 = the lower-lip label's own corner value.
+    double corner_weight = 0.5;
+    //! k_n: at c = 1 the mouth corners move this far toward the midline (the lips drawn over the
+    //! opening jaw narrow the mouth, docs/model.md 4); 0 = no narrowing.
+    double narrowing_mm = 0;
+    double narrowing_radius_mm = 0;  //!< R_n: fall-off of the narrowing beyond the corners
     std::vector<int> weight_vertices;  //!< sparse weight field w_j
     std::vector<double> weight_values;
 };

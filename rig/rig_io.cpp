@@ -309,6 +309,12 @@ Rig read_rig(const std::filesystem::path& path) {
     rig.orbicularis.draw_gain = oo["draw_gain"].number();
     rig.orbicularis.protrusion_mm = oo["protrusion_mm"].number();
     rig.orbicularis.clamp = oo["clamp"].range();
+    // Fields added by later versions of the model (docs/model.md 3, 4) default to the old model.
+    if (oo.has("plateau")) {
+        rig.orbicularis.plateau = oo["plateau"].number();
+        if (!(rig.orbicularis.plateau >= 0 && rig.orbicularis.plateau < 1))
+            oo["plateau"].fail("expected 0 <= plateau < 1");
+    }
 
     const Field jaw = root["jaw"];
     rig.jaw.pivot = jaw["pivot"].vec3();
@@ -317,6 +323,18 @@ Rig read_rig(const std::filesystem::path& path) {
     rig.jaw.clamp = jaw["clamp"].range(-1.0);  // the jaw may close past rest (rig.h)
     if (rig.jaw.clamp[0] > 0 || rig.jaw.clamp[1] <= 0)
         jaw["clamp"].fail("expected [min <= 0, max > 0] (0 is the rest pose)");
+    if (jaw.has("corner_weight")) {
+        rig.jaw.corner_weight = jaw["corner_weight"].number();
+        if (!(rig.jaw.corner_weight >= 0 && rig.jaw.corner_weight <= 1))
+            jaw["corner_weight"].fail("expected a weight in [0, 1]");
+    }
+    if (jaw.has("narrowing_mm")) {
+        rig.jaw.narrowing_mm = jaw["narrowing_mm"].number();
+        rig.jaw.narrowing_radius_mm = jaw["narrowing_radius_mm"].number();
+        if (!(rig.jaw.narrowing_mm >= 0)) jaw["narrowing_mm"].fail("expected a length >= 0");
+        if (!(rig.jaw.narrowing_radius_mm > 0) && rig.jaw.narrowing_mm > 0)
+            jaw["narrowing_radius_mm"].fail("expected a positive length when narrowing_mm > 0");
+    }
     rig.jaw.weight_vertices = jaw["weights"]["vertices"].indices();
     rig.jaw.weight_values = jaw["weights"]["values"].numbers();
     if (rig.jaw.weight_vertices.size() != rig.jaw.weight_values.size())
@@ -392,12 +410,16 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
                                {"shield_mm", oo.shield_mm},
                                {"draw_gain", oo.draw_gain},
                                {"protrusion_mm", oo.protrusion_mm},
+                               {"plateau", oo.plateau},
                                {"clamp", to_json(oo.clamp)}};
     doc["jaw"] = {{"name", "jaw"},
                   {"pivot", to_json(rig.jaw.pivot)},
                   {"axis", to_json(rig.jaw.axis)},
                   {"max_angle_deg", rig.jaw.max_angle_deg},
                   {"clamp", to_json(rig.jaw.clamp)},
+                  {"corner_weight", rig.jaw.corner_weight},
+                  {"narrowing_mm", rig.jaw.narrowing_mm},
+                  {"narrowing_radius_mm", rig.jaw.narrowing_radius_mm},
                   {"weights", sparse(rig.jaw.weight_vertices, rig.jaw.weight_values)}};
     std::vector<int> lv, excl, lip, interior, eye;
     std::vector<double> lw;

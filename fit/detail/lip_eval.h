@@ -35,7 +35,7 @@ V3<T> point(const LipModel& m, int k, const T* c) {
     using std::sin;
     const LandmarkBasis& b = m.points[static_cast<std::size_t>(k)];
     V3<T> p{T(b.rest.x + b.offset.x), T(b.rest.y + b.offset.y), T(b.rest.z + b.offset.z)};
-    for (int i = 1; i < kParamCount; ++i) {
+    for (int i = 0; i < kParamCount; ++i) {
         const glm::dvec3& d = b.basis[static_cast<std::size_t>(i)];
         if (d.x == 0 && d.y == 0 && d.z == 0) continue;
         p.x += c[i] * d.x;

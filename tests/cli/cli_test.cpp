@@ -183,3 +183,44 @@ TEST(Cli, DemoPlacesPosesAndRendersBothFaces) {
 }
 
 }  // namespace
+
+// ---- oris eval scans / oris rig calibrate (issue 11) ---------------------------------------
+
+namespace {
+
+const std::string kIctRig = kSamples + "/ict/rig.json";
+const std::string kIctShapes = kSamples + "/ict/shapes";
+
+TEST(CliScans, EvalScansReportsEveryCoreShapeAndMuscleAsJson) {
+    const auto r = oris("eval scans --rig " + kIctRig + " --shapes " + kIctShapes + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["core"], 7);
+    int core = 0;
+    for (const auto& s : j["shapes"]) {
+        if (!s["core"].get<bool>()) continue;
+        ++core;
+        ASSERT_TRUE(s["fitted"].get<bool>()) << s["name"];
+        for (const auto& [k, v] : s["residual_mm"].items()) EXPECT_TRUE(v.is_number()) << s["name"] << " " << k;
+    }
+    EXPECT_EQ(core, 7);
+    EXPECT_EQ(j["muscles"].size(), 11u);
+}
+
+TEST(CliScans, CalibrateRefusesAnUnknownMuscleAndAnotherTopology) {
+    const fs::path map = work() / "bad_map.json";
+    std::ofstream(map) << R"({"format": "oris-shape-map", "version": 1, "shapes": {"jawOpen": {"jawbone": 1}}})";
+    auto r = oris("rig calibrate --rig " + kIctRig + " --shapes " + kIctShapes + " --map " + map.string() + " -o " +
+                  (work() / "cal.rig.json").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("'jawbone' is not a muscle"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(work() / "cal.rig.json"));
+    // The MediaPipe rig against the ICT shapes: a different mesh.
+    r = oris("rig calibrate --rig " + rig_path() + " --shapes " + kIctShapes + " --map arkit -o " +
+             (work() / "cal.rig.json").string());
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("topology differs"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(work() / "cal.rig.json"));
+}
+
+}  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -21,6 +22,7 @@ constexpr double kMirrorTolMm = 0.25;       // meshes and landmarks are symmetri
                                             // lip-line labels and snapping add a little
 constexpr double kVisibleMm = 1.0;          // Table 1: at least 1 mm at full contraction
 constexpr double kJacobianStep = 1e-4;      // central difference step in contraction units
+constexpr double kMidlineNarrowingMm = 0.2; // midline landmarks sit within ~0.1 mm of x = 0
 
 class DeformTest : public ::testing::TestWithParam<std::string> {
 protected:
@@ -179,9 +181,71 @@ TEST_P(DeformTest, JawOpensMonotonicallyAndDropsTheLowerLipCentreMost) {
         const double dist = glm::length(rest[v] - rest[v57]);
         if (dist > 0.15 * r.face_scale_mm) { ASSERT_LE(drop, drop57 * 1.02) << "vertex " << v << " drops more"; }
     }
-    // The upper face does not move.
-    for (int p : {36, 39, 42, 45, 27, 30, 51, 62})
+    // The upper face does not move; the upper-lip midline only follows the narrowing, which is
+    // along x and vanishes at the midline (docs/model.md 4).
+    for (int p : {36, 39, 42, 45, 27, 30})
         EXPECT_EQ(posed[static_cast<std::size_t>(r.landmarks[p])], rest[static_cast<std::size_t>(r.landmarks[p])]) << p;
+    for (int p : {51, 62}) {
+        const auto v = static_cast<std::size_t>(r.landmarks[p]);
+        EXPECT_NEAR(glm::dot(posed[v] - rest[v], r.frame.y), 0.0, kExactTol) << p;
+        EXPECT_NEAR(glm::dot(posed[v] - rest[v], r.frame.z), 0.0, kExactTol) << p;
+        EXPECT_LT(glm::length(posed[v] - rest[v]), kMidlineNarrowingMm) << p;
+    }
+}
+
+TEST_P(DeformTest, JawNarrowsTheMouthAndLowersItsCornersMonotonically) {
+    // docs/model.md 4: the corners ride down with the jaw (corner weight kappa) and are drawn
+    // toward the midline by the narrowing field; both grow with the contraction.
+    const auto& jaw = f().rig().jaw;
+    double w_prev = dim(Activations{}, LipDim::Width), cl_prev = 0, cr_prev = 0;
+    for (int i = 1; i <= 10; ++i) {
+        const auto d1 = dims(single(kJawId, 0.1 * i));
+        SCOPED_TRACE("jaw=" + std::to_string(0.1 * i));
+        if (jaw.narrowing_mm > 0) {
+            EXPECT_LT(*d1[LipDim::Width], w_prev);
+        }
+        EXPECT_LT(*d1[LipDim::CornerRaiseL], cl_prev);
+        EXPECT_LT(*d1[LipDim::CornerRaiseR], cr_prev);
+        w_prev = *d1[LipDim::Width];
+        cl_prev = *d1[LipDim::CornerRaiseL];
+        cr_prev = *d1[LipDim::CornerRaiseR];
+    }
+    if (jaw.narrowing_mm > 0) {
+        const double narrowed = dim(Activations{}, LipDim::Width) - dim(single(kJawId, 1.0), LipDim::Width);
+        EXPECT_GT(narrowed, jaw.narrowing_mm) << "both corners move in";
+    }
+    // The narrowing basis moves nothing vertically or in depth, and nothing on the eyes.
+    const auto& B = d().basis(kJawId);
+    for (std::size_t k = 0; k < B.vertex.size(); ++k) {
+        ASSERT_NEAR(glm::dot(B.displacement[k], f().rig().frame.y), 0.0, kExactTol);
+        ASSERT_NE(f().rig().labels.region[static_cast<std::size_t>(B.vertex[k])], 3);
+    }
+}
+
+TEST_P(DeformTest, SphincterNarrowsAndProtrudesMonotonically) {
+    double w_prev = dim(Activations{}, LipDim::Width), pr_prev = 0, pu_prev = 0, pl_prev = 0;
+    for (int i = 1; i <= 10; ++i) {
+        const auto d1 = dims(single(kOrbicularisOrisId, 0.1 * i));
+        SCOPED_TRACE("orbicularis_oris=" + std::to_string(0.1 * i));
+        EXPECT_LT(*d1[LipDim::Width], w_prev);
+        EXPECT_GT(*d1[LipDim::Protrusion], pr_prev);
+        EXPECT_GT(*d1[LipDim::ProtrusionUpper], pu_prev);
+        EXPECT_GT(*d1[LipDim::ProtrusionLower], pl_prev);
+        w_prev = *d1[LipDim::Width];
+        pr_prev = *d1[LipDim::Protrusion];
+        pu_prev = *d1[LipDim::ProtrusionUpper];
+        pl_prev = *d1[LipDim::ProtrusionLower];
+    }
+    // The weight is largest at the centre: along the frame's z through the centre the forward
+    // motion never grows outward (plateau or (1 - rho^2)^2 profile, docs/model.md 3).
+    const auto& oo = f().rig().orbicularis;
+    double prev = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 20; ++i) {
+        const glm::dvec3 p = oo.centre + (0.05 * i * oo.semi_axes.x) * f().rig().frame.x;
+        const double fwd = glm::dot(sphincter_displacement(oo, f().rig().frame, p), f().rig().frame.z);
+        EXPECT_LE(fwd, prev + kExactTol) << "at " << 0.05 * i << " of the semi-axis";
+        prev = fwd;
+    }
 }
 
 TEST_P(DeformTest, JawAtItsClosingLimitJustClosesTheLips) {
@@ -301,7 +365,7 @@ TEST_P(DeformTest, JawFollowsItsClosedFormJacobian) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledFaces, DeformTest, ::testing::ValuesIn(test::face_names()),
+INSTANTIATE_TEST_SUITE_P(BundledFaces, DeformTest, ::testing::ValuesIn(test::rig_face_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace

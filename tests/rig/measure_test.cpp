@@ -48,7 +48,7 @@ TEST_P(MeasureTest, DimensionsFollowTheirDefinitions) {
     EXPECT_NEAR(*d[LipDim::OuterHeight] - *d0[LipDim::OuterHeight], 2.0, 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledFaces, MeasureTest, ::testing::ValuesIn(test::face_names()),
+INSTANTIATE_TEST_SUITE_P(BundledFaces, MeasureTest, ::testing::ValuesIn(test::rig_face_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 }  // namespace

@@ -91,7 +91,7 @@ TEST_P(PlaceTest, PlacementIsDeterministic) {
     EXPECT_EQ(again.rig.jaw.weight_values, f().rig().jaw.weight_values);
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledFaces, PlaceTest, ::testing::ValuesIn(test::face_names()),
+INSTANTIATE_TEST_SUITE_P(BundledFaces, PlaceTest, ::testing::ValuesIn(test::rig_face_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 // The MediaPipe face with its inner lips welded shut: each lower inner-lip vertex merged into

@@ -37,7 +37,7 @@ TEST_P(RigIoTest, WriteThenReadGivesTheSameRigAndTheSamePoses) {
     for (std::size_t v = 0; v < p1.size(); ++v) ASSERT_NEAR(glm::length(p1[v] - p2[v]), 0.0, 1e-9) << v;
 }
 
-INSTANTIATE_TEST_SUITE_P(BundledFaces, RigIoTest, ::testing::ValuesIn(test::face_names()),
+INSTANTIATE_TEST_SUITE_P(BundledFaces, RigIoTest, ::testing::ValuesIn(test::rig_face_names()),
                          [](const auto& param_info) { return param_info.param; });
 
 // Each bad edit of a good rig file must fail with the file and the field in the message.

@@ -20,7 +20,8 @@ struct FaceSpec {
 
 inline std::vector<FaceSpec> bundled_faces() {
     return {{"mediapipe", "canonical_face_model_open_mouth.obj", "cm", ""},
-            {"makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt"}};
+            {"makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt"},
+            {"ict", "ict_face_only.obj", "cm", ""}};
 }
 
 inline std::filesystem::path samples() { return ORIS_SAMPLES_DIR; }
@@ -62,5 +63,7 @@ inline const Face& face(const std::string& name) {
 }
 
 inline std::vector<std::string> face_names() { return {"mediapipe", "makehuman"}; }
+//! The rig's property tests also run on the ICT face (samples/ict, issue 11).
+inline std::vector<std::string> rig_face_names() { return {"mediapipe", "makehuman", "ict"}; }
 
 }  // namespace oris::test

@@ -14,7 +14,9 @@ add_executable(oris
   cmd_animate.cpp
   cmd_speech.cpp
   cmd_export.cpp
-  cmd_stream.cpp)
+  cmd_stream.cpp
+  cmd_eval_scans.cpp
+  cmd_rig_calibrate.cpp)
 target_link_libraries(oris PRIVATE
   oris::rig oris::render oris::speech oris::capture oris::fit oris::library oris::media oris::author
   oris::produce oris::gltf

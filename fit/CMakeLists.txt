@@ -9,6 +9,7 @@ oris_add_module(fit
     viseme_targets.cpp
     viseme_pool.cpp
     activation_track_io.cpp
+    calibrate.cpp
   PUBLIC oris::rig
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 # Third-party headers are SYSTEM so their warnings are not ours (Ceres, and Eigen under it).

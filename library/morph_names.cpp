@@ -1,19 +1,11 @@
 #include "library/morph_names.h"
 
+#include "library/morph_targets.h"  // kOculusTargetNames: the names oris export gives the targets
+
 #include "rig/vocab/errors.h"
 #include "speech/phonemes.h"
 
 namespace oris::library {
-namespace {
-
-// `oris export`'s names of the Meta/Oculus visemes (OVRLipSync's avatar blend shapes), in
-// speech::kMetaVisemeNames order.
-constexpr std::array<std::string_view, speech::kMetaVisemeCount> kOculusTargetNames = {
-    "viseme_sil", "viseme_PP", "viseme_FF", "viseme_TH", "viseme_DD",
-    "viseme_kk",  "viseme_CH", "viseme_SS", "viseme_nn", "viseme_RR",
-    "viseme_aa",  "viseme_E",  "viseme_I",  "viseme_O",  "viseme_U"};
-
-}  // namespace
 
 int MorphTable::find(std::string_view name) const {
     for (std::size_t i = 0; i < names.size(); ++i)

@@ -16,6 +16,14 @@ namespace oris::cli {
 
 std::filesystem::path samples_dir() {
     if (const char* env = std::getenv("ORIS_SAMPLES")) return env;
+    // An installed program (P/bin/oris) finds the samples installed beside it (P/share/oris/samples);
+    // the program in the build tree finds the source tree's.
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) {
+        const auto installed = exe.parent_path().parent_path() / "share" / "oris" / "samples";
+        if (std::filesystem::is_directory(installed, ec)) return installed;
+    }
     return std::filesystem::path(ORIS_SOURCE_DIR) / "samples";
 }
 

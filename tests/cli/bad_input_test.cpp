@@ -255,18 +255,17 @@ std::vector<Case> cases() {
     animate("transcript", "an unknown extension", file("t.xyz", "0 1 AA\n"));
     animate("transcript", "2 entries over --limit transcript-entries=1", kTranscript, " ");
     c.back().args = "--limit transcript-entries=1 " + c.back().args;
-    {
-        const std::string f = (kData / "library" / "bad_emotion_track.tsv").string();
-        c.push_back({"emotion track", "an unknown emotion",
-                     "animate --library " + kLibrary + " --rig " + kRig + " --transcript " + kTranscript +
-                         " --emotion-track " + f + " -o " + out + ".mp4 --width 64 --height 48",
+    // a second input of animate beside a good transcript: --emotion-track, --audio
+    auto animate_with = [&](const std::string& reader, const std::string& what, const std::string& option,
+                            const std::string& f) {
+        c.push_back({reader, what,
+                     "animate --library " + kLibrary + " --rig " + kRig + " --transcript " + kTranscript + " " +
+                         option + " " + f + " -o " + out + ".mp4 --width 64 --height 48",
                      f});
-        const std::string g = file("emotion_nan.tsv", "0 happiness nan\n");
-        c.push_back({"emotion track", "a weight nan",
-                     "animate --library " + kLibrary + " --rig " + kRig + " --transcript " + kTranscript +
-                         " --emotion-track " + g + " -o " + out + ".mp4 --width 64 --height 48",
-                     g});
-    }
+    };
+    animate_with("emotion track", "an unknown emotion", "--emotion-track",
+                 (kData / "library" / "bad_emotion_track.tsv").string());
+    animate_with("emotion track", "a weight nan", "--emotion-track", file("emotion_nan.tsv", "0 happiness nan\n"));
 
     auto align = [&](const std::string& what, const std::string& f) {
         c.push_back({"audio", what, "align " + f + " --text 'hello' -o " + out + ".lab", f});
@@ -274,13 +273,7 @@ std::vector<Case> cases() {
     align("a text file", file("speech.wav", "this is not audio\n"));
     align("empty file", file("empty.wav", ""));
     align("WAV header only", file("header.wav", std::string("RIFF\x24\0\0\0WAVEfmt ", 16)));
-    {
-        const std::string f = file("notaudio.wav", "RIFF....WAVEjunk");
-        c.push_back({"audio", "--audio of animate not audio",
-                     "animate --library " + kLibrary + " --rig " + kRig + " --transcript " + kTranscript +
-                         " --audio " + f + " -o " + out + ".mp4 --width 64 --height 48",
-                     f});
-    }
+    animate_with("audio", "--audio of animate not audio", "--audio", file("notaudio.wav", "RIFF....WAVEjunk"));
 
     auto capture = [&](const std::string& what, const std::string& f) {
         c.push_back({"video", what, "capture " + f + " -o " + out + ".json --quiet", f});

@@ -14,20 +14,14 @@
 
 #include "rig/vocab/json_io.h"
 #include "rig/vocab/text.h"
+#include "support/message_of.h"
 
 namespace oris {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "(no exception)";
-}
+using test::message_of;
 
 struct TempFile {
     fs::path path;

@@ -22,6 +22,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/json_io.h"
 #include "rig/vocab/limits.h"
+#include "support/message_of.h"
 
 namespace oris {
 namespace {
@@ -48,14 +49,7 @@ std::string read_text(const fs::path& p) {
     return {std::istreambuf_iterator<char>(in), {}};
 }
 
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "(no exception)";
-}
+using test::message_of;
 
 std::string nested(int depth) { return std::string(static_cast<std::size_t>(depth), '[') + std::string(static_cast<std::size_t>(depth), ']'); }
 

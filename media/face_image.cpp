@@ -98,6 +98,7 @@ render::Image render_face(render::Renderer& renderer,
     }
     render::RenderOptions opt;
     opt.view = view;
+    opt.lighting = render::Lighting::Portrait;
     std::tie(opt.target, opt.radius) = face_framing(face);
     if (show_muscles) {
         for (const auto& m : face.rig.linear) {

@@ -354,10 +354,13 @@ in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_albedo;
 out vec4 o_colour;
-// view space. The key light stands high (about 40 degrees above the camera) and to the left,
-// so that brow raises, frowns and cheek raises cast graded shading instead of facing the light
-// flat; a weak fill from the lower right keeps the shadow side readable.
-const vec3 kLight = normalize(vec3(-0.45, 0.85, 1.0));
+// view space. Classic: one key light at the upper left of the camera. Portrait: the key light
+// stands high (about 40 degrees above the camera) and to the left, so that brow raises, frowns
+// and cheek raises cast graded shading instead of facing the light flat; a weak fill from the
+// lower right keeps the shadow side readable.
+uniform int u_portrait;
+const vec3 kClassicLight = normalize(vec3(-0.4, 0.55, 1.0));
+const vec3 kPortraitLight = normalize(vec3(-0.45, 0.85, 1.0));
 const vec3 kFill = normalize(vec3(0.7, -0.1, 1.0));
 void main() {
     vec3 v = normalize(-v_position);
@@ -365,12 +368,14 @@ void main() {
     vec3 n = len > 1e-12 ? v_normal / len : v;
     // Two-sided: the mouth interior and lip backs are seen from behind their outward normals.
     if (dot(n, v) < 0.0) n = -n;
+    bool portrait = u_portrait != 0;
+    vec3 kLight = portrait ? kPortraitLight : kClassicLight;
     float diffuse = max(dot(n, kLight), 0.0);
-    float fill = max(dot(n, kFill), 0.0);
-    float ambient = 0.12 + 0.06 * n.y;  // a faint sky/ground split keeps shadows from going flat
+    float fill = portrait ? 0.22 * max(dot(n, kFill), 0.0) : 0.0;
+    float ambient = (portrait ? 0.12 : 0.16) + 0.06 * n.y;  // a faint sky/ground split
     vec3 h = normalize(kLight + v);
-    float specular = 0.12 * pow(max(dot(n, h), 0.0), 28.0);
-    vec3 linear = v_albedo * (ambient + 0.80 * diffuse + 0.22 * fill) + vec3(specular);
+    float specular = portrait ? 0.12 * pow(max(dot(n, h), 0.0), 28.0) : 0.10 * pow(max(dot(n, h), 0.0), 24.0);
+    vec3 linear = v_albedo * (ambient + (portrait ? 0.80 : 0.84) * diffuse + fill) + vec3(specular);
     o_colour = vec4(pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }
 )";
@@ -917,6 +922,7 @@ Image Renderer::Impl::draw(const RenderMesh& mesh, const RenderOptions& options)
         gl.Uniform3fv(uniform(gl, mesh_program, "u_albedo"), kRegionCount, glm::value_ptr(linear[0]));
         const glm::mat4 view(camera.view), projection(camera.projection);
         gl.UniformMatrix4fv(u_view, 1, GL_FALSE, glm::value_ptr(view));
+        gl.Uniform1i(uniform(gl, mesh_program, "u_portrait"), options.lighting == Lighting::Portrait ? 1 : 0);
         gl.UniformMatrix4fv(u_projection, 1, GL_FALSE, glm::value_ptr(projection));
         gl.BindVertexArray(mesh_vao);
         gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(3 * mesh.triangles.size()),

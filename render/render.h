@@ -52,6 +52,11 @@ struct Segment {
 
 enum class View { Front, Profile, ThreeQuarter };
 
+//! Classic: one key light at the upper left of the camera (what capture's render tests were
+//! calibrated on). Portrait: a high raking key light and a weak fill, so that brow and cheek
+//! actions shade visibly (face pictures, contact sheets and animation frames use it).
+enum class Lighting { Classic, Portrait };
+
 //! Parses "front", "profile", "three-quarter". \throw oris::InvalidInput naming the value.
 View parse_view(const std::string& name);
 
@@ -69,6 +74,7 @@ struct RenderOptions {
     //! field puts it far away: at 0.5 degrees and a 38 mm radius it stands ~9 m off, so scale varies
     //! by ~0.2 % over 20 mm of depth (nearly orthographic).
     double fov_y_degrees = 25.0;
+    Lighting lighting = Lighting::Classic;
 };
 
 //! An 8-bit RGB image, rows top to bottom.

@@ -54,6 +54,7 @@ namespace oris::render::detail {
     X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                        \
     X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                    \
     X(PFNGLUNIFORM2FPROC, Uniform2f)                                      \
+    X(PFNGLUNIFORM1IPROC, Uniform1i)                                      \
     X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                          \
     X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)                    \
     X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                          \

@@ -360,8 +360,7 @@ TEST(Render, NormalsAreRecomputedFromPositions) {
     for (glm::dvec3& p : flat.positions) p.z *= 0.05;
     RenderOptions options;
     options.radius = 11.0;
-    // near the bottom rim, which neither the key light (high, left) nor the fill (right) reaches
-    const int x = kWidth / 2, y = kHeight / 2 + 38;
+    const int x = kWidth / 2 + 38, y = kHeight / 2;  // near the right rim
     const double round_rim = pixel(renderer().render(round, options), x, y).luminance();
     const double flat_rim = pixel(renderer().render(flat, options), x, y).luminance();
     EXPECT_GT(flat_rim, round_rim + 30.0) << flat_rim << " vs " << round_rim;

@@ -237,7 +237,7 @@ std::vector<Case> cases() {
                      f});
     };
     animate("transcript .align", "end time 99999999999999999999 (was std::bad_alloc)",
-            (kData / "speech" / "huge_end.align").string());
+            (kData / "speech" / "bad_huge_end.align").string());
     animate("transcript .align", "a word not in the dictionary", (kData / "speech" / "bad_word.align").string());
     animate("transcript .lab", "entries overlapping", (kData / "speech" / "bad_overlap.lab").string());
     animate("transcript .lab", "end before start", file("back.lab", "0 100 sil\n100 50 AA\n"));

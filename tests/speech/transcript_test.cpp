@@ -295,8 +295,8 @@ TEST(Transcript, MalformedFilesNameTheLine) {
 // The defect of issue 16: a GRID end time of 99999999999999999999 made `oris animate` fail with
 // std::bad_alloc and no file name. Times, entries and labels are bounded (rig/vocab/limits.h).
 TEST(Transcript, HugeTimesEntriesAndDepthAreRefusedNamingTheFile) {
-    const std::string m = error_of([] { read_transcript(data("huge_end.align")); });
-    EXPECT_NE(m.find("huge_end.align:2: end time of a transcript, in seconds, is too large"), std::string::npos) << m;
+    const std::string m = error_of([] { read_transcript(data("bad_huge_end.align")); });
+    EXPECT_NE(m.find("bad_huge_end.align:2: end time of a transcript, in seconds, is too large"), std::string::npos) << m;
     EXPECT_NE(m.find("--limit transcript-seconds=N"), std::string::npos) << m;
     const auto parse = [](const std::string& text, TranscriptFormat f) {
         return error_of([&] { parse_transcript(text, "x", f); });

@@ -3,7 +3,7 @@
 samples/mouth_parts/ict_mouth_parts.obj (pure Python, run once; the output is bundled).
 
 Source: ICT-VGL/ICT-FaceKit commit da5f95a607f5, FaceXModel/generic_neutral_mesh.obj (MIT,
-Copyright (c) 2020 USC Institute for Creative Technologies), as kept in the shared data folder
+Copyright (c) 2020 USC Institute for Creative Technologies), gzip-compressed,
 with its jawOpen shape. Parts are its usemtl groups; what moves between the neutral and the
 jawOpen head is what the jaw carries:
   upper_teeth   M_Teeth vertices the jaw does not move     lower_teeth  those it moves

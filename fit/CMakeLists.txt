@@ -10,6 +10,8 @@ oris_add_module(fit
     viseme_pool.cpp
     activation_track_io.cpp
     calibrate.cpp
+    landmark_model.cpp
+    fit_shape.cpp
   PUBLIC oris::rig
   PRIVATE Ceres::ceres nlohmann_json::nlohmann_json)
 # Third-party headers are SYSTEM so their warnings are not ours (Ceres, and Eigen under it).

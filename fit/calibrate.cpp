@@ -2,6 +2,8 @@
 
 #include "fit/calibrate.h"
 
+#include "fit/detail/landmark_model.h"
+
 #include <ceres/ceres.h>
 
 #include <algorithm>
@@ -18,89 +20,17 @@
 namespace oris::fit {
 namespace {
 
-// Parameter block layout: the 26 gain scales, then protrusion scale, plateau, corner weight,
-// narrowing (mm).
-constexpr int kProtrusion = kActuatorCount, kPlateau = kActuatorCount + 1, kCorner = kActuatorCount + 2,
-              kNarrowing = kActuatorCount + 3, kThetaCount = kActuatorCount + 4;
 constexpr double kStartPlateau = 0.3;  // a rig with the old (1 - rho^2)^2 profile starts here
 constexpr double kMaxScale = 10.0, kMinScale = 0.1;
-
-// What one landmark needs to be posed under changed parameters (docs/model.md 3, 4).
-struct LandmarkParts {
-    bool present = false;
-    double weight = 0;                     // residual weight per mm
-    glm::dvec3 rest{0.0};
-    std::array<glm::dvec3, kActuatorCount> linear{};  // ids 2..25 at the current gains
-    // Sphincter: in-plane offset times shield (draw direction), rho, and whether inside.
-    bool in_sphincter = false;
-    glm::dvec3 draw_dir{0.0};  // -(q_x x + q_y y) * S
-    double rho = 1;
-    glm::dvec3 narrowing{0.0};  // jaw narrowing at 1 mm
-    double lower = 0, corner = 0, falloff = 0;  // jaw: label, corner proximity, fall-off
-};
-
-template <class T>
-T smooth_plateau(double rho, const T& plateau) {
-    // smoothstep(1, plateau, rho): 1 for rho <= plateau, 0 at rho = 1.
-    T t = (T(rho) - T(1)) / (plateau - T(1));
-    if (t < T(0)) t = T(0);
-    if (t > T(1)) t = T(1);
-    return t * t * (T(3) - T(2) * t);
-}
-
-// rig::JawWeightField::carried over T.
-template <class T>
-T carried(double lower, double corner_proximity, const T& kappa) {
-    const T label = lower <= 0.5 ? T(2 * lower) * kappa : kappa + (T(1) - kappa) * T(2 * lower - 1);
-    const T corner = kappa * T(corner_proximity);
-    return corner > label ? corner : label;
-}
-
-struct Model {
-    std::array<LandmarkParts, lm68::kCount> lm{};
-    glm::dvec3 x{1, 0, 0}, y{0, 1, 0}, z{0, 0, 1};
-    glm::dvec3 pivot{0.0}, axis{1, 0, 0};
-    double theta_max = 0;  // rad
-    double draw_gain = 1, protrusion_mm = 0;
-    double face_scale = 1;
-
-    template <class T>
-    void point(int k, const T* th, const T* c, T* out) const {
-        using std::cos;
-        using std::sin;
-        const LandmarkParts& L = lm[static_cast<std::size_t>(k)];
-        T p[3] = {T(L.rest.x), T(L.rest.y), T(L.rest.z)};
-        for (int i = kFirstLinearId; i < kActuatorCount; ++i) {
-            const glm::dvec3& d = L.linear[static_cast<std::size_t>(i)];
-            if (d.x == 0 && d.y == 0 && d.z == 0) continue;
-            const T s = c[i] * th[i];
-            p[0] += s * d.x;
-            p[1] += s * d.y;
-            p[2] += s * d.z;
-        }
-        if (L.in_sphincter) {
-            const T w = smooth_plateau(L.rho, th[kPlateau]);
-            const T draw = c[kOrbicularisOrisId] * th[kOrbicularisOrisId] * T(draw_gain) * w;
-            const T prot = c[kOrbicularisOrisId] * th[kProtrusion] * T(protrusion_mm) * w;
-            for (int a = 0; a < 3; ++a) p[a] += draw * L.draw_dir[a] + prot * z[a];
-        }
-        for (int a = 0; a < 3; ++a) p[a] += c[kJawId] * th[kNarrowing] * L.narrowing[a];
-        if ((L.lower > 0 || L.corner > 0) && L.falloff > 0) {
-            T w = carried(L.lower, L.corner, th[kCorner]) * T(L.falloff);
-            if (w > T(1)) w = T(1);
-            const T phi = c[kJawId] * th[kJawId] * T(theta_max) * w;
-            const T s = sin(phi), co = cos(phi);
-            const glm::dvec3 r = L.rest - pivot;
-            const glm::dvec3 kxr = glm::cross(axis, r);
-            const double kr = glm::dot(axis, r);
-            for (int a = 0; a < 3; ++a) p[a] += r[a] * (co - T(1)) + kxr[a] * s + axis[a] * kr * (T(1) - co);
-        }
-        for (int a = 0; a < 3; ++a) out[a] = p[a];
-    }
-};
+using detail::kCorner;
+using detail::kNarrowing;
+using detail::kPlateau;
+using detail::kProtrusion;
+using detail::kThetaCount;
+using detail::LandmarkModel;
 
 struct ExampleCost {
-    const Model* model;
+    const LandmarkModel* model;
     const CalibrationExample* ex;
     std::vector<int> points;
     template <class T>
@@ -139,69 +69,7 @@ struct RegulariserCost {
     }
 };
 
-Model build_model(const rig::Deformer& d, const CalibrationOptions& o) {
-    const rig::Rig& rig = d.rig();
-    const auto& rest = d.rest();
-    Model m;
-    m.x = rig.frame.x;
-    m.y = rig.frame.y;
-    m.z = rig.frame.z;
-    m.pivot = rig.jaw.pivot;
-    m.axis = glm::normalize(rig.jaw.axis);
-    m.theta_max = rig.jaw.max_angle_deg * std::numbers::pi / 180;
-    m.draw_gain = rig.orbicularis.draw_gain;
-    m.protrusion_mm = rig.orbicularis.protrusion_mm;
-    m.face_scale = rig.face_scale_mm;
-    std::map<int, std::vector<int>> at_vertex;  // vertex -> landmarks on it
-    for (int k = 0; k < lm68::kCount; ++k)
-        if (rig.landmarks.has(k)) at_vertex[rig.landmarks[k]].push_back(k);
-    const rig::Mesh mesh{rest, {}, rig.unit, ""};
-    const rig::JawWeightField jaw_field(rig, mesh);
-    rig::Jaw unit_narrowing = rig.jaw;
-    unit_narrowing.narrowing_mm = 1.0;
-    if (!(unit_narrowing.narrowing_radius_mm > 0)) unit_narrowing.narrowing_radius_mm = 0.25 * rig.face_scale_mm;
-    const double half = rig::rest_mouth_half_width(rig, rest);
-    const auto& oo = rig.orbicularis;
-    for (const auto& [v, ks] : at_vertex) {
-        const auto vi = static_cast<std::size_t>(v);
-        LandmarkParts L;
-        L.present = true;
-        L.rest = rest[vi];
-        for (int id = kFirstLinearId; id < kActuatorCount; ++id) {
-            const auto& B = d.basis(id);
-            const auto it = std::lower_bound(B.vertex.begin(), B.vertex.end(), v);
-            if (it != B.vertex.end() && *it == v)
-                L.linear[static_cast<std::size_t>(id)] = B.displacement[static_cast<std::size_t>(it - B.vertex.begin())];
-        }
-        if (!rig.labels.excluded[vi]) {
-            const glm::dvec3 dq = rest[vi] - oo.centre;
-            const glm::dvec3 q(glm::dot(dq, rig.frame.x), glm::dot(dq, rig.frame.y), glm::dot(dq, rig.frame.z));
-            const glm::dvec3 nq = q / oo.semi_axes;
-            const double rho2 = glm::dot(nq, nq);
-            if (rho2 < 1) {
-                L.in_sphincter = true;
-                L.rho = std::sqrt(rho2);
-                const double r = std::sqrt(q.x * q.x + q.y * q.y);
-                const double S = smoothstep(oo.shield_mm, 1.2 * oo.shield_mm, r);
-                L.draw_dir = -S * (q.x * rig.frame.x + q.y * rig.frame.y);
-            }
-        }
-        if (rig.labels.region[vi] != 3)
-            L.narrowing = rig::jaw_narrowing_displacement(unit_narrowing, rig.frame, half, rest[vi]);
-        if (rig.labels.region[vi] != 3) {  // the jaw never moves the eyes (rig::compute_jaw_weights)
-            L.lower = rig.labels.lower[vi];
-            L.corner = jaw_field.corner_proximity(rest[vi]);
-            L.falloff = jaw_field.falloff(rest[vi]);
-        }
-        for (int k : ks) {
-            L.weight = (k >= lm68::kMouthFirst && k <= lm68::kMouthLast) ? o.mouth_weight : o.other_weight;
-            m.lm[static_cast<std::size_t>(k)] = L;
-        }
-    }
-    return m;
-}
-
-double rms(const Model& m, const double* th, const Activations& a, const CalibrationExample& ex) {
+double rms(const LandmarkModel& m, const double* th, const Activations& a, const CalibrationExample& ex) {
     double s = 0;
     int n = 0;
     for (int k = 0; k < lm68::kCount; ++k) {
@@ -246,7 +114,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
                                 const CalibrationOptions& options) {
     options.validate();
     const rig::Rig& rig = deformer.rig();
-    const Model model = build_model(deformer, options);
+    const LandmarkModel model = detail::build_landmark_model(deformer, options.mouth_weight, options.other_weight);
     std::vector<int> points;
     for (int k = 0; k < lm68::kCount; ++k)
         if (model.lm[static_cast<std::size_t>(k)].present) points.push_back(k);

@@ -35,6 +35,37 @@ LipDimensions measure_lips(const Rig& rig,
     return d;
 }
 
+BrowDimensions measure_brows(const Rig& rig,
+                             const std::vector<glm::dvec3>& posed,
+                             const std::vector<glm::dvec3>& rest) {
+    auto has = [&](int point) {
+        const int v = rig.landmarks[point];
+        if (v < 0) return false;
+        if (static_cast<std::size_t>(v) >= posed.size() || static_cast<std::size_t>(v) >= rest.size())
+            throw InvalidInput("landmark " + std::to_string(point) + ": vertex " + std::to_string(v) +
+                               " is outside the mesh of " + std::to_string(posed.size()) + " vertices");
+        return true;
+    };
+    auto at = [&](const std::vector<glm::dvec3>& pts, int point) {
+        return pts[static_cast<std::size_t>(rig.landmarks[point])];
+    };
+    const glm::dvec3 y = rig.frame.y;
+    BrowDimensions d;
+    auto raise = [&](BrowDim dim, int point) {
+        if (has(point)) d[dim] = glm::dot(at(posed, point) - at(rest, point), y);
+    };
+    raise(BrowDim::InnerRaiseR, lm68::kBrowInnerR);
+    raise(BrowDim::InnerRaiseL, lm68::kBrowInnerL);
+    raise(BrowDim::OuterRaiseR, lm68::kBrowOuterR);
+    raise(BrowDim::OuterRaiseL, lm68::kBrowOuterL);
+    if (has(lm68::kBrowInnerR) && has(lm68::kBrowInnerL))
+        d[BrowDim::Squeeze] = glm::length(at(rest, lm68::kBrowInnerR) - at(rest, lm68::kBrowInnerL)) -
+                              glm::length(at(posed, lm68::kBrowInnerR) - at(posed, lm68::kBrowInnerL));
+    raise(BrowDim::NoseRaiseR, lm68::kNoseWingR);
+    raise(BrowDim::NoseRaiseL, lm68::kNoseWingL);
+    return d;
+}
+
 LipMeasurement measure_lips_full(const Rig& rig,
                                  const std::vector<glm::dvec3>& posed,
                                  const std::vector<glm::dvec3>& rest) {

@@ -1,11 +1,13 @@
 #pragma once
-//! \file Lip dimensions of a posed mesh (docs/model.md 0.3), in millimetres and normalised.
+//! \file Lip, brow and nose dimensions of a posed mesh (docs/model.md 0.3), in millimetres (lips
+//! also normalised).
 
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "rig/rig.h"
+#include "rig/vocab/brow_dimensions.h"
 #include "rig/vocab/lip_dimensions.h"
 
 namespace oris::rig {
@@ -26,5 +28,13 @@ struct LipMeasurement {
 LipMeasurement measure_lips_full(const Rig& rig,
                                  const std::vector<glm::dvec3>& posed,
                                  const std::vector<glm::dvec3>& rest);
+
+//! Brow and nose dimensions of `posed` relative to `rest` in the rig frame; a dimension whose
+//! landmarks the rig lacks (brows 17, 21, 22, 26, nose wings 31, 35) is empty.
+//! \pre posed and rest have the rig's (cut) vertex count.
+//! \throw oris::InvalidInput when a landmark index is outside the mesh.
+BrowDimensions measure_brows(const Rig& rig,
+                             const std::vector<glm::dvec3>& posed,
+                             const std::vector<glm::dvec3>& rest);
 
 }  // namespace oris::rig

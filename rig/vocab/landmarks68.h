@@ -16,6 +16,8 @@ inline constexpr int kMouthFirst = 48, kMouthLast = 67;
 inline constexpr int kOuterCornerR = 48, kOuterTop = 51, kOuterCornerL = 54, kOuterBottom = 57;
 inline constexpr int kInnerCornerR = 60, kInnerTop = 62, kInnerCornerL = 64, kInnerBottom = 66;
 inline constexpr int kJawR = 3, kJawL = 13;  // jaw line at about mouth height
+inline constexpr int kBrowOuterR = 17, kBrowInnerR = 21, kBrowInnerL = 22, kBrowOuterL = 26;
+inline constexpr int kNoseWingR = 31, kNoseWingL = 35;  // the nostril wings' outer points
 
 //! Points every rig needs: mouth 48-67, eye corners, nose 27-35 and chin 8.
 inline constexpr std::array<int, 34> kRequired = {

@@ -7,7 +7,8 @@ add_executable(fit_test
   refit_test.cpp
   io_test.cpp
   pool_test.cpp
-  cli_fit_test.cpp)
+  cli_fit_test.cpp
+  fit_shape_test.cpp)
 target_link_libraries(fit_test PRIVATE oris::fit oris::rig oris::trackio Ceres::ceres nlohmann_json::nlohmann_json GTest::gtest_main oris_warnings)
 target_compile_definitions(fit_test PRIVATE ${ORIS_TEST_DEFS} ORIS_BINARY="$<TARGET_FILE:oris>")
 add_dependencies(fit_test oris)  # cli_fit_test runs the program

@@ -11,5 +11,6 @@ oris_add_module(author
     report_html.cpp
     eval_scans.cpp
     calibrate.cpp
+    arkit.cpp
   PUBLIC oris::capture oris::fit oris::library oris::media oris::render oris::rig oris::speech)
 target_compile_options(oris_author PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

@@ -3,6 +3,7 @@
 add_executable(oris
   main.cpp
   common.cpp
+  arkit_targets.cpp
   cmd_rig.cpp
   cmd_pose.cpp
   cmd_demo.cpp

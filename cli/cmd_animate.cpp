@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "cli/arkit_targets.h"
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "library/animate.h"
@@ -26,6 +27,7 @@ void add_animate_command(CLI::App& app, Report& report) {
         double fps = 30, speech_weight = 1.0;
         int width = 640, height = 480;
         bool words = false;
+        ArkitArgs arkit;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--library",
@@ -72,10 +74,11 @@ void add_animate_command(CLI::App& app, Report& report) {
         ->capture_default_str();
     cmd->add_option("-o,--output", o->out, "MP4 to write (H.264), or a glTF binary (.glb, the audio beside as .wav)");
     cmd->add_option("--curves-format", o->curves_format,
-                    "--curves layout: oris (contractions, lips), oculus (15 viseme weights), rhubarb (mouth cues .json/.tsv)")
+                    "--curves layout: oris (contractions, lips), oculus (15 viseme weights), arkit (Live Link Face CSV), rhubarb (mouth cues .json/.tsv)")
         ->capture_default_str();
-    cmd->add_option("--names", o->names, "-o .glb: named targets besides the muscles: dectalk, oculus, all")
+    cmd->add_option("--names", o->names, "-o .glb: named targets besides the muscles: dectalk, oculus, arkit, all")
         ->capture_default_str();
+    add_arkit_options(cmd, o->arkit);
     cmd->add_option("--curves", o->curves, "CSV of per-frame contractions and lip dimensions");
     cmd->add_option("--meshes", o->meshes, "folder for one OBJ per frame");
     cmd->add_option("--plot", o->plot, "PNG of width and openness over time with the phonemes");
@@ -114,22 +117,29 @@ void add_animate_command(CLI::App& app, Report& report) {
                                       : library::EmotionTrack{};
 
         const auto curves_format = produce::parse_curves_format(o->curves_format);  // checked early
-        if (curves_format == produce::CurvesFormat::Arkit)
-            throw InvalidInput("--curves-format arkit: not available yet (needs the ARKit shapes)");
+        const auto name_set = library::parse_name_set(o->names);
         const auto lib = library::read_library(o->library);
         const auto face = rig::load_rigged_face(o->rig);
         const auto timeline = speech::read_transcript(o->transcript, to);
         produce::AnimateOutputs out;
+        std::optional<author::ArkitShapes> arkit;
         if (lower_extension(o->out) == ".glb") {
             out.glb = o->out;
-            out.glb_targets = library::named_entries(library::parse_name_set(o->names), lib, face.rig);
+            auto named = named_targets(name_set, lib, face, o->arkit);
+            out.glb_targets = std::move(named.entries);
+            arkit = std::move(named.arkit);
+            if (arkit) out.glb_mesh_extras_json = R"({"arkit": )" + arkit->json() + "}";
             if (!o->audio.empty()) out.audio = produce::AudioTrack{o->audio, {}, 0};
         } else if (!o->out.empty()) {
             out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}};
             if (!o->audio.empty()) out.video->audio = produce::AudioTrack{o->audio, {}, 0};
         }
         out.curves = o->curves;
-        out.curves_format = produce::parse_curves_format(o->curves_format);
+        out.curves_format = curves_format;
+        if (curves_format == produce::CurvesFormat::Arkit && !o->curves.empty()) {
+            if (!arkit) arkit = arkit_shapes(face, o->arkit);
+            out.arkit_shapes = arkit->made();
+        }
         out.curve_columns = produce::CurveColumns::ContractionsAndLipDimensions;
         out.meshes = o->meshes;
         out.plot = o->plot;
@@ -156,6 +166,7 @@ void add_animate_command(CLI::App& app, Report& report) {
                                std::to_string(timeline.phones.size()) + " phones, mode " + o->mode +
                                ")");
         for (const auto& w : r.written) report.lines.push_back("wrote " + w);
+        if (arkit) report_arkit(*arkit, report);
     });
 }
 

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "cli/arkit_targets.h"
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "gltf/glb.h"
@@ -22,22 +23,26 @@ void add_export_command(CLI::App& app, Report& report) {
     struct Opts {
         std::string rig, library, out, names = "dectalk";
         bool muscles = false;
+        ArkitArgs arkit;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--rig", o->rig, "rig file")->required()->check(CLI::ExistingFile);
     cmd->add_option("--library", o->library, "viseme library (default: the rig's starter library)")
         ->check(CLI::ExistingFile);
     cmd->add_option("-o,--output", o->out, "glTF binary to write (.glb)")->required();
-    cmd->add_option("--names", o->names, "targets: dectalk (56 visemes + 6 emotions), oculus (15 visemes), all")
+    cmd->add_option("--names", o->names, "targets: dectalk (56 visemes + 6 emotions), oculus (15 visemes), arkit (the ARKit shapes the muscles make), all")
         ->capture_default_str();
     cmd->add_flag("--muscles", o->muscles, "also one target per muscle at full contraction, and the jaw as a joint");
+    add_arkit_options(cmd, o->arkit);
     cmd->callback([o, &report] {
         if (lower_extension(o->out) != ".glb") throw InvalidInput("-o: '" + o->out + "': expected a .glb file");
         const auto set = library::parse_name_set(o->names);
         const auto face = rig::load_rigged_face(o->rig);
         const auto lib = produce::library_or_starter(o->library, face);
         gltf::GlbRequest request;
-        request.targets = library::named_entries(set, lib, face.rig);
+        auto named = named_targets(set, lib, face, o->arkit);
+        request.targets = std::move(named.entries);
+        if (named.arkit) request.mesh_extras_json = R"({"arkit": )" + named.arkit->json() + "}";
         if (o->muscles) {
             for (auto& e : library::muscle_entries(face.rig)) request.targets.push_back(std::move(e));
             request.jaw_joint = true;
@@ -56,6 +61,7 @@ void add_export_command(CLI::App& app, Report& report) {
         report.lines.push_back("wrote " + o->out + ": " + std::to_string(r.vertices) + " vertices, " +
                                std::to_string(r.targets) + " morph targets (" + std::to_string(r.sparse_targets) +
                                " sparse), " + std::to_string(r.bytes) + " bytes");
+        if (named.arkit) report_arkit(*named.arkit, report);
     });
 }
 

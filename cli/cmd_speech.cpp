@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "speech/align.h"
+#include "cli/arkit_targets.h"
 #include "cli/common.h"
 #include "cli/registry.h"
 #include "speech/synth.h"
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 
 struct AnimateArgs {
     std::string library, rig, emotion, view = "front", curves, names = "dectalk", curves_format = "oris";
+    ArkitArgs arkit;
     double fps = 30;
     int width = 640, height = 480;
 };
@@ -51,10 +53,11 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
                     a.curves,
                     "CSV of the animation's per-frame lip dimensions (time_s, <dimension>_mm)");
     cmd->add_option("--curves-format", a.curves_format,
-                    "--curves layout: oris (lip dimensions), oculus (15 viseme weights), rhubarb (mouth cues .json/.tsv)")
+                    "--curves layout: oris (lip dimensions), oculus (15 viseme weights), arkit (Live Link Face CSV), rhubarb (mouth cues .json/.tsv)")
         ->capture_default_str();
-    cmd->add_option("--names", a.names, "-o .glb: named targets besides the muscles: dectalk, oculus, all")
+    cmd->add_option("--names", a.names, "-o .glb: named targets besides the muscles: dectalk, oculus, arkit, all")
         ->capture_default_str();
+    add_arkit_options(cmd, a.arkit);
 }
 
 // The animation of `say` and `sync`: the MP4 (with `audio`) when `out` is not empty, the
@@ -62,7 +65,8 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
 produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
                                       const AnimateArgs& a,
                                       std::optional<produce::AudioTrack> audio,
-                                      const fs::path& out) {
+                                      const fs::path& out,
+                                      std::optional<author::ArkitShapes>& arkit) {
     const auto view = render::parse_view(a.view);
     const library::EmotionTrack mood =
         a.emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(a.emotion);
@@ -73,17 +77,23 @@ produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
     library::AnimateOptions ao;
     ao.fps = a.fps;
     produce::AnimateOutputs outputs;
+    const auto curves_format = produce::parse_curves_format(a.curves_format);
     if (lower_extension(out) == ".glb") {
         outputs.glb = out;
-        outputs.glb_targets = library::named_entries(library::parse_name_set(a.names), lib, face.rig);
+        auto named = named_targets(library::parse_name_set(a.names), lib, face, a.arkit);
+        outputs.glb_targets = std::move(named.entries);
+        arkit = std::move(named.arkit);
+        if (arkit) outputs.glb_mesh_extras_json = R"({"arkit": )" + arkit->json() + "}";
         outputs.audio = std::move(audio);
     } else if (!out.empty()) {
         outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio)};
     }
     outputs.curves = a.curves;
-    outputs.curves_format = produce::parse_curves_format(a.curves_format);
-    if (outputs.curves_format == produce::CurvesFormat::Arkit)
-        throw InvalidInput("--curves-format arkit: not available yet (needs the ARKit shapes)");
+    outputs.curves_format = curves_format;
+    if (curves_format == produce::CurvesFormat::Arkit && !a.curves.empty()) {
+        if (!arkit) arkit = arkit_shapes(face, a.arkit);
+        outputs.arkit_shapes = arkit->made();
+    }
     outputs.curve_columns = produce::CurveColumns::LipDimensions;
     return produce::animate_to_video(timeline, lib, face, mood, ao, outputs);
 }
@@ -169,10 +179,11 @@ void add_say_command(CLI::App& app, Report& report) {
             written.push_back(o->transcript_out);
         }
         std::size_t frames = 0;
+        std::optional<author::ArkitShapes> arkit;
         if (!o->out.empty() || !o->anim.curves.empty()) {
             std::optional<produce::AudioTrack> audio;
             if (!o->out.empty()) audio = produce::AudioTrack{{}, syn.samples, syn.sample_rate};
-            const auto r = animate_to_mp4(timeline, o->anim, std::move(audio), o->out);
+            const auto r = animate_to_mp4(timeline, o->anim, std::move(audio), o->out, arkit);
             frames = r.frames;
             written.insert(written.end(), r.written.begin(), r.written.end());
         }
@@ -201,6 +212,7 @@ void add_say_command(CLI::App& app, Report& report) {
                                std::to_string(syn.phones.size()) + " espeak phonemes, " +
                                general(syn.duration_s()) + " s of speech");
         for (const auto& w : written) report.lines.push_back("wrote " + w);
+        if (arkit) report_arkit(*arkit, report);
     });
 }
 
@@ -272,8 +284,9 @@ void add_sync_command(CLI::App& app, Report& report) {
             written.push_back(o->transcript_out);
         }
         const auto timeline = speech::alignment_timeline(a);
+        std::optional<author::ArkitShapes> arkit;
         const auto r =
-            animate_to_mp4(timeline, o->anim, produce::AudioTrack{o->audio, {}, 0}, o->out);
+            animate_to_mp4(timeline, o->anim, produce::AudioTrack{o->audio, {}, 0}, o->out, arkit);
         written.insert(written.end(), r.written.begin(), r.written.end());
         report.summary = {{"command", "sync"}, {"audio", o->audio}, {"frames", r.frames}};
         const auto aj = alignment_json(a);
@@ -281,6 +294,7 @@ void add_sync_command(CLI::App& app, Report& report) {
         report.summary["outputs"] = written;
         alignment_lines(a, report);
         for (const auto& w : written) report.lines.push_back("wrote " + w);
+        if (arkit) report_arkit(*arkit, report);
     });
 }
 

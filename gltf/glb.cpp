@@ -295,6 +295,14 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
         mesh["weights"] = std::vector<double>(targets.size(), 0.0);
         mesh["extras"] = {{"targetNames", names}};
     }
+    if (!request.mesh_extras_json.empty()) {
+        const auto more = ordered_json::parse(request.mesh_extras_json);
+        if (!more.is_object()) throw InvalidInput("glb: mesh extras: expected a JSON object");
+        for (auto it = more.begin(); it != more.end(); ++it) {
+            if (it.key() == "targetNames") throw InvalidInput("glb: mesh extras: targetNames is the writer's own");
+            mesh["extras"][it.key()] = it.value();
+        }
+    }
     ordered_json nodes = ordered_json::array();
     ordered_json face_node = {{"name", rig.id}, {"mesh", 0}};
     if (skinned) face_node["skin"] = 0;

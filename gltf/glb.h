@@ -36,6 +36,9 @@ struct GlbRequest {
     std::optional<Animation> animation;
     //! Written into asset.extras (e.g. {"audio": "speech.wav"}); JSON object text, "" for none.
     std::string asset_extras_json;
+    //! Members added to mesh.extras beside targetNames (e.g. {"arkit": {...}}, the ARKit names made
+    //! and left out); JSON object text, "" for none.
+    std::string mesh_extras_json;
 };
 
 struct GlbReport {

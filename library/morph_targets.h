@@ -62,8 +62,9 @@ std::vector<MorphEntry> dectalk_entries(const VisemeLibrary& lib, const rig::Rig
 //! (speech::meta_viseme; hx and q, context-dependent, belong to none), clamped by the rig.
 std::vector<MorphEntry> oculus_entries(const VisemeLibrary& lib, const rig::Rig& rig);
 
-//! The entries of a name set: dectalk, oculus, or all (both). ARKit shapes are fitted to scans
-//! (author/arkit.h), not made from a library: \throw oris::InvalidInput for NameSet::Arkit.
+//! The library's entries of a name set: dectalk, oculus, or for all both (the ARKit shapes of
+//! arkit and all are fitted to scans by author/arkit.h and added by the caller, not made from a
+//! library): \throw oris::InvalidInput for NameSet::Arkit.
 std::vector<MorphEntry> named_entries(NameSet set, const VisemeLibrary& lib, const rig::Rig& rig);
 
 //! One target per actuator at full contraction (its clamp maximum), named as in the rig file.

@@ -72,6 +72,7 @@ void write_speech_glb(const AnimateOutputs& outputs,
                       std::vector<std::string>& written) {
     gltf::GlbRequest request;
     request.targets = outputs.glb_targets;
+    request.mesh_extras_json = outputs.glb_mesh_extras_json;
     const std::size_t named = request.targets.size();
     for (auto& e : library::muscle_entries(face.rig)) request.targets.push_back(std::move(e));
     request.jaw_joint = true;

@@ -57,6 +57,7 @@ struct AnimateOutputs {
     //! in asset.extras.audio.
     std::filesystem::path glb;
     std::vector<library::MorphEntry> glb_targets;
+    std::string glb_mesh_extras_json;  //!< gltf::GlbRequest::mesh_extras_json
     std::optional<AudioTrack> audio;
 };
 

@@ -6,8 +6,9 @@ add_executable(author_test
   corpus_build_test.cpp
   eval_corpus_test.cpp
   eval_scans_test.cpp
-  calibrate_test.cpp)
-target_link_libraries(author_test PRIVATE oris::author GTest::gtest_main oris_warnings)
+  calibrate_test.cpp
+  arkit_test.cpp)
+target_link_libraries(author_test PRIVATE oris::author oris::produce nlohmann_json::nlohmann_json GTest::gtest_main oris_warnings)
 target_compile_definitions(author_test PRIVATE ${ORIS_TEST_DEFS})
 target_include_directories(author_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(author_test PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig

@@ -45,7 +45,7 @@ NamedTargets named_targets(library::NameSet set,
     return out;
 }
 
-void report_arkit(const author::ArkitShapes& shapes, Report& report) {
+void report_arkit(const author::ArkitShapes& shapes, Report& report, bool curves) {
     report.summary["arkit"] = nlohmann::ordered_json::parse(shapes.json());
     const auto made = shapes.made();
     std::string names;
@@ -55,6 +55,9 @@ void report_arkit(const author::ArkitShapes& shapes, Report& report) {
                            "% of the scan's motion): " + std::to_string(made.size()) + " of " + std::to_string(shapes.shapes.size()) +
                            (names.empty() ? "" : ": " + names));
     for (const auto* s : shapes.left_out()) report.lines.push_back("  left out " + s->name + ": " + s->reason);
+    if (curves)
+        report.lines.push_back("ARKit curves: the " + std::to_string(shapes.left_out().size()) +
+                               " names left out are written as 0 columns");
 }
 
 }  // namespace oris::cli

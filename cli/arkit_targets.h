@@ -35,7 +35,7 @@ NamedTargets named_targets(library::NameSet set,
                            const ArkitArgs& a);
 
 //! The report's lines and summary["arkit"] for a set of ARKit shapes: the names made, and each
-//! left-out name with its reason.
-void report_arkit(const author::ArkitShapes& shapes, Report& report);
+//! left-out name with its reason; with `curves`, that the ARKit curves write those names as 0.
+void report_arkit(const author::ArkitShapes& shapes, Report& report, bool curves = false);
 
 }  // namespace oris::cli

@@ -166,7 +166,7 @@ void add_animate_command(CLI::App& app, Report& report) {
                                std::to_string(timeline.phones.size()) + " phones, mode " + o->mode +
                                ")");
         for (const auto& w : r.written) report.lines.push_back("wrote " + w);
-        if (arkit) report_arkit(*arkit, report);
+        if (arkit) report_arkit(*arkit, report, curves_format == produce::CurvesFormat::Arkit && !o->curves.empty());
     });
 }
 

@@ -212,7 +212,7 @@ void add_say_command(CLI::App& app, Report& report) {
                                std::to_string(syn.phones.size()) + " espeak phonemes, " +
                                general(syn.duration_s()) + " s of speech");
         for (const auto& w : written) report.lines.push_back("wrote " + w);
-        if (arkit) report_arkit(*arkit, report);
+        if (arkit) report_arkit(*arkit, report, o->anim.curves_format == "arkit" && !o->anim.curves.empty());
     });
 }
 
@@ -294,7 +294,7 @@ void add_sync_command(CLI::App& app, Report& report) {
         report.summary["outputs"] = written;
         alignment_lines(a, report);
         for (const auto& w : written) report.lines.push_back("wrote " + w);
-        if (arkit) report_arkit(*arkit, report);
+        if (arkit) report_arkit(*arkit, report, o->anim.curves_format == "arkit" && !o->anim.curves.empty());
     });
 }
 

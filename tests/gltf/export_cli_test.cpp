@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +16,7 @@
 #include <sstream>
 
 #include "gltf_support.h"
+#include "library/morph_targets.h"
 #include "produce/curves_formats.h"
 #include "speech/transcript.h"
 #include "support/run_oris.h"
@@ -47,7 +49,10 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 void expect_valid(const std::vector<fs::path>& files) {
     if (!have("node")) GTEST_SKIP() << "node is not installed: the glTF Validator cannot run";
     std::string cmd = "node " + q(fs::path(kWeb) / "validate.mjs");
-    for (const auto& f : files) cmd += " " + q(f);
+    for (const auto& f : files) {
+        cmd += ' ';
+        cmd += q(f);
+    }
     const auto r = sh(cmd);
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     std::istringstream lines(r.out);
@@ -63,7 +68,7 @@ void expect_valid(const std::vector<fs::path>& files) {
 TEST(ExportCliTest, EveryExportPassesTheValidator) {
     std::vector<fs::path> files;
     for (const char* face : {"makehuman", "mediapipe"})
-        for (const char* names : {"dectalk", "oculus", "all"})
+        for (const char* names : {"dectalk", "oculus", "arkit", "all"})
             for (bool muscles : {false, true}) {
                 const fs::path out = work() / (std::string(face) + "_" + names + (muscles ? "_muscles" : "") + ".glb");
                 const auto r = oris("export --rig " + kSamples + "/" + face + "/rig.json --library " + kSamples + "/" +
@@ -71,12 +76,48 @@ TEST(ExportCliTest, EveryExportPassesTheValidator) {
                                     " -o " + q(out) + " --json");
                 ASSERT_EQ(r.code, 0) << r.err;
                 const auto j = nlohmann::json::parse(r.out);
-                const int expected = (std::string(names) == "dectalk" ? 62 : std::string(names) == "oculus" ? 15 : 77) +
-                                     (muscles ? 26 : 0);
+                const std::string set = names;
+                const bool arkit = set == "arkit" || set == "all";
+                ASSERT_EQ(j.contains("arkit"), arkit);
+                const int made = arkit ? static_cast<int>(j["arkit"]["made"].size()) : 0;
+                if (arkit) {
+                    EXPECT_GT(made, 0);
+                }
+                const int expected = (set == "dectalk" ? 62 : set == "oculus" ? 15 : set == "all" ? 77 : 0) +
+                                     made + (muscles ? 26 : 0);
                 EXPECT_EQ(j["targets"], expected);
                 files.push_back(out);
             }
     expect_valid(files);
+}
+
+TEST(ExportCliTest, ArkitNamesLeftOutAreReportedAndInTheFile) {
+    const fs::path out = work() / "arkit_only.glb";
+    const auto r = oris("export --rig " + kSamples + "/makehuman/rig.json --names arkit -o " + q(out) + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const auto& left = j["arkit"]["left_out"];
+    EXPECT_EQ(j["arkit"]["made"].size() + left.size(), oris::library::kArkitNames.size());
+    std::vector<std::string> left_names;
+    for (const auto& e : left) {
+        EXPECT_FALSE(e["reason"].get<std::string>().empty());
+        left_names.push_back(e["name"]);
+    }
+    EXPECT_NE(std::find(left_names.begin(), left_names.end(), "eyeBlinkLeft"), left_names.end());
+    // the file names the made ones as its targets and lists the left-out ones in mesh.extras.arkit
+    const auto model = oris::test::load_glb(out.string());
+    const auto names = oris::test::target_names(model);
+    ASSERT_EQ(names.size(), j["arkit"]["made"].size());
+    for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(names[i], j["arkit"]["made"][i]["name"]);
+    const auto& extras = model.meshes.at(0).extras.Get("arkit");
+    ASSERT_TRUE(extras.IsObject());
+    const auto& file_left = extras.Get("left_out");
+    ASSERT_EQ(file_left.ArrayLen(), left.size());
+    for (std::size_t i = 0; i < left.size(); ++i)
+        EXPECT_EQ(file_left.Get(static_cast<int>(i)).Get("name").Get<std::string>(), left_names[i]);
+    // the text report says so too
+    const auto t = oris("export --rig " + kSamples + "/makehuman/rig.json --names arkit -o " + q(out));
+    EXPECT_NE(t.out.find("left out eyeBlinkLeft: "), std::string::npos) << t.out;
 }
 
 TEST(ExportCliTest, BadNamesAndOutputsAreRefused) {
@@ -201,6 +242,61 @@ TEST(ExportCliTest, OculusCurvesSumToOne) {
     }
     EXPECT_EQ(rows, frames);
     EXPECT_GT(open, 0.5);  // "hello" has an open vowel? at least one vowel key is reached
+}
+
+TEST(ExportCliTest, ArkitCurvesAreLiveLinkFaceColumnsOfWeights) {
+    const fs::path csv = work() / "arkit.csv";
+    const auto r = oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
+                        "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
+                        " --curves-format arkit --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    const std::size_t frames = j["frames"];
+    std::vector<bool> made(oris::library::kArkitNames.size(), false);
+    for (const auto& e : j["arkit"]["made"]) made[static_cast<std::size_t>(oris::library::arkit_index(e["name"].get<std::string>()))] = true;
+    std::ifstream in(csv);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) header.push_back(line);
+    ASSERT_EQ(header.size(), 2u + 52u + 9u);
+    EXPECT_EQ(header[0], "Timecode");
+    EXPECT_EQ(header[1], "BlendShapeCount");
+    EXPECT_EQ(header[2], "EyeBlinkLeft");
+    EXPECT_EQ(header[2 + 15], "JawRight");  // Live Link Face: JawRight before JawLeft
+    EXPECT_EQ(header[2 + 17], "JawOpen");
+    EXPECT_EQ(header[2 + 21], "MouthRight");
+    EXPECT_EQ(header[2 + 51], "TongueOut");
+    EXPECT_EQ(header[2 + 52], "HeadYaw");
+    EXPECT_EQ(header.back(), "RightEyeRoll");
+    const std::regex timecode(R"(\d\d:\d\d:\d\d:\d\d\.\d\d\d)");
+    std::size_t rows = 0;
+    double jaw = 0;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        for (std::stringstream ss(line); std::getline(ss, line, ',');) cells.push_back(line);
+        ASSERT_EQ(cells.size(), header.size());
+        EXPECT_TRUE(std::regex_match(cells[0], timecode)) << cells[0];
+        EXPECT_EQ(cells[1], "61");
+        for (std::size_t c = 0; c < 52; ++c) {
+            const double w = std::stod(cells[2 + c]);
+            ASSERT_TRUE(std::isfinite(w));
+            EXPECT_GE(w, 0.0);
+            EXPECT_LE(w, 1.0);
+            if (!made[c]) {
+                EXPECT_EQ(w, 0.0) << header[2 + c];  // a name not made is a 0 column
+            }
+        }
+        jaw = std::max(jaw, std::stod(cells[2 + 17]));
+        ++rows;
+    }
+    EXPECT_EQ(rows, frames);
+    EXPECT_GT(jaw, 0.05);  // "hello" opens the jaw
+    // the first row is frame 0 at 00:00:00:00.000
+    const auto t = oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
+                        "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
+                        " --curves-format arkit");
+    EXPECT_NE(t.out.find("written as 0 columns"), std::string::npos) << t.out;
 }
 
 TEST(ExportCliTest, BlenderImportsTheShapeKeys) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "author/arkit.h"
 #include "gltf/glb.h"
 #include "library/morph_targets.h"
 #include "library/posture.h"
@@ -112,6 +113,50 @@ TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
         }
         EXPECT_LT(worst, kRoundTripTolMm);
         RecordProperty(f.name + "_worst_mm", std::to_string(worst));
+    }
+}
+
+TEST(GlbTest, ArkitTargetsAtWeightOneAreTheirFittedPoses) {
+    const auto source = author::read_arkit_source(fs::path(ORIS_SAMPLES_DIR) / "ict" / "rig.json",
+                                                  fs::path(ORIS_SAMPLES_DIR) / "ict" / "shapes");
+    for (const auto& f : faces()) {
+        SCOPED_TRACE(f.name);
+        const auto shapes = author::make_arkit_shapes(f.face, source);
+        gltf::GlbRequest request;
+        request.targets = shapes.made();
+        ASSERT_FALSE(request.targets.empty());
+        request.mesh_extras_json = R"({"arkit": )" + shapes.json() + "}";
+        const fs::path out = work() / (f.name + "_arkit.glb");
+        (void)gltf::write_glb(out, f.face, request);
+        const auto model = test::load_glb(out.string());
+        const auto names = test::target_names(model);
+        ASSERT_EQ(names.size(), request.targets.size());
+        const auto& prim = model.meshes[0].primitives.at(0);
+        const auto rest = test::read_floats(model, prim.attributes.at("POSITION"));
+        const rig::Deformer deformer(f.face.rig, f.face.mesh);
+        const std::size_t n = f.face.mesh.positions.size();
+        double worst = 0;
+        for (std::size_t t = 0; t < names.size(); ++t) {
+            EXPECT_EQ(names[t], request.targets[t].name);
+            EXPECT_GE(library::arkit_index(names[t]), 0);
+            const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
+            const auto posed = deformer.pose(request.targets[t].contractions);
+            for (std::size_t v = 0; v < n; ++v)
+                for (int k = 0; k < 3; ++k) {
+                    const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
+                    worst = std::max(worst, std::abs(mm - posed[v][k]));
+                }
+        }
+        EXPECT_LT(worst, kRoundTripTolMm);
+        RecordProperty(f.name + "_arkit_worst_mm", std::to_string(worst));
+        std::printf("%s: %zu ARKit targets, worst vertex coordinate %.6f mm from the posed mesh\n", f.name.c_str(),
+                    names.size(), worst);
+        const auto& left = model.meshes[0].extras.Get("arkit").Get("left_out");
+        EXPECT_EQ(static_cast<std::size_t>(left.ArrayLen()), shapes.left_out().size());
+        // mesh.extras keeps targetNames beside it, and refuses a second one
+        gltf::GlbRequest bad = request;
+        bad.mesh_extras_json = R"({"targetNames": []})";
+        EXPECT_THROW((void)gltf::write_glb(work() / "bad.glb", f.face, bad), InvalidInput);
     }
 }
 

@@ -3,7 +3,9 @@
 #include "author/arkit.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <string_view>
 
 #include "rig/deform.h"
 #include "rig/measure.h"
@@ -22,6 +24,19 @@ std::string scan_name(std::string_view arkit) {
     if (n.ends_with("Right")) return n.substr(0, n.size() - 5) + "_R";
     return n;
 }
+
+// ARKit names whose defining action no actuator of the rig performs (docs/model.md 6.5): left
+// out whatever their lips do, since a fit would make only a side effect of the shape.
+struct NoActuator {
+    std::string_view prefix, why;
+};
+constexpr std::array<NoActuator, 5> kNoActuator = {{
+    {"eye", "the rig has no eyelids and no eye rotation (AU 5, 7; docs/model.md 6.5)"},
+    {"cheekSquint", "the rig has no orbicularis oculi, the cheek raiser (AU 6)"},
+    {"cheekPuff", "the rig has no buccinator and no cheek volume to inflate"},
+    {"jawForward", "the rig's jaw only turns about its hinge (docs/model.md 4)"},
+    {"tongue", "the rig has no tongue"},
+}};
 
 // The dimension of a target with the largest |value|, as "name value mm".
 std::string worst(const fit::ShapeTarget& t) {
@@ -109,6 +124,13 @@ ArkitShapes make_arkit_shapes(const rig::RiggedFace& face, const ArkitSource& so
     for (const auto name : library::kArkitNames) {
         ArkitShape s;
         s.name = std::string(name);
+        if (const auto* no = std::find_if(kNoActuator.begin(), kNoActuator.end(),
+                                          [&](const NoActuator& n) { return name.starts_with(n.prefix); });
+            no != kNoActuator.end()) {
+            s.reason = "no muscle acts on it: " + std::string(no->why);
+            out.shapes.push_back(std::move(s));
+            continue;
+        }
         const ScanShape* scan = source.scans.find(std::string(name));
         if (!scan) scan = source.scans.find(scan_name(name));
         if (!scan) {

@@ -10,6 +10,9 @@
 //! max(tolerance_mm, relative_tolerance x motion): a millimetre for small shapes, a quarter of
 //! the motion for large ones (a 33 mm jaw opening may miss by 8 mm and still be a jaw opening).
 //! Otherwise it is left out with the reason and its residual, never faked:
+//!   - no muscle acts on it: no actuator of the rig performs the name's defining action (eyelids
+//!     and eye rotation, the cheek raiser, cheek inflation, the jaw sliding forward, the tongue;
+//!     docs/model.md 6.5), whatever its lips do;
 //!   - no scan of that name in the set;
 //!   - the scan moves no measured dimension by more than tolerance_mm (eyes, tongue: nothing of
 //!     what it does is made by a muscle of the rig or seen by its dimensions);

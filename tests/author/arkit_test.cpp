@@ -66,8 +66,14 @@ TEST_P(ArkitTest, EveryNameIsMadeOrLeftOutWithAReasonInTheLiveLinkOrder) {
     for (const char* name : {"jawOpen", "mouthFunnel", "mouthSmileLeft", "mouthSmileRight", "mouthUpperUpLeft",
                              "mouthLowerDownRight", "browDownLeft", "browInnerUp"})
         EXPECT_TRUE(m.shapes.shapes[static_cast<std::size_t>(library::arkit_index(name))].made) << name;
-    for (const char* name : {"eyeBlinkLeft", "eyeLookUpRight", "eyeWideLeft", "tongueOut", "mouthClose"})
+    for (const char* name : {"eyeBlinkLeft", "eyeLookUpRight", "eyeWideLeft", "tongueOut", "mouthClose", "cheekPuff"})
         EXPECT_FALSE(m.shapes.shapes[static_cast<std::size_t>(library::arkit_index(name))].made) << name;
+    // no muscle acts on these: said so, not fitted
+    for (const char* name : {"eyeBlinkRight", "cheekSquintLeft", "cheekPuff", "jawForward", "tongueOut"}) {
+        const auto& s = m.shapes.shapes[static_cast<std::size_t>(library::arkit_index(name))];
+        EXPECT_EQ(s.reason.rfind("no muscle acts on it", 0), 0u) << name << ": " << s.reason;
+        EXPECT_FALSE(s.fit.usable);
+    }
 }
 
 TEST_P(ArkitTest, AMadeShapeReducesItsResidualAgainstRestToWithinTheAllowed) {

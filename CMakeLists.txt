@@ -74,6 +74,7 @@ oris_add_module(rig
     rig/deform.cpp
     rig/measure.cpp
     rig/mouth_parts.cpp
+    rig/eyelids.cpp
   PUBLIC OpenMeshCore
   PRIVATE nlohmann_json::nlohmann_json)
 # GCC 12 reports a false -Wmaybe-uninitialized inside OpenMesh's Property.hh when inlined here.

@@ -13,6 +13,8 @@ oris_add_module(library
     morph_targets.cpp
     check.cpp
     tongue.cpp
+    facs_check.cpp
+    eyes.cpp
   PUBLIC oris::rig oris::speech
   PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(oris_library PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

@@ -114,38 +114,39 @@ Recipe emotion_recipe(int index) {
     ORIS_CHECK(index >= 0 && index < kEmotionCount, "emotion index out of range");
     const std::string_view e = kEmotionNames[static_cast<std::size_t>(index)];
     Recipe r{};
-    if (e == "happiness") {
+    // Tuned so that each passes its FACS sign check (library/facs_check.h) on every bundled
+    // face; the eyelid and cheek channels of each emotion are library/eyes.h's.
+    if (e == "happiness") {  // AU 12 (+ AU 6 by the cheek raiser)
         both(r, id_of("zygomatic_major_l"), 0.9);
         both(r, id_of("risorius_l"), 0.1);
         both(r, id_of("frontalis_inner_l"), 0.15);
         r[kJawId] = 0.1;
-    } else if (e == "sadness") {
+    } else if (e == "sadness") {  // AU 1 + 4 + 15 + 17, lips slightly apart
         both(r, id_of("frontalis_inner_l"), 0.8);
         both(r, id_of("corrugator_l"), 0.3);
-        both(r, id_of("triangularis_l"), 0.6);
+        both(r, id_of("triangularis_l"), 1.0);
         both(r, id_of("mentalis_l"), 0.3);
-    } else if (e == "fear") {
-        both(r, id_of("frontalis_inner_l"), 0.6);
-        both(r, id_of("frontalis_middle_l"), 0.6);
-        both(r, id_of("frontalis_outer_l"), 0.3);
-        both(r, id_of("corrugator_l"), 0.3);
+        r[kJawId] = 0.04;
+    } else if (e == "fear") {  // AU 1 + 2 + 4 + 20 + 26 (+ AU 5 by the lids)
+        both(r, id_of("frontalis_inner_l"), 1.0);
+        both(r, id_of("frontalis_outer_l"), 0.5);
+        both(r, id_of("corrugator_l"), 0.4);
         both(r, id_of("risorius_l"), 0.7);
         both(r, id_of("depressor_labii_l"), 0.2);
         r[kJawId] = 0.3;
-    } else if (e == "surprise") {
+    } else if (e == "surprise") {  // AU 1 + 2 + 26 (+ AU 5B by the lids)
         both(r, id_of("frontalis_inner_l"), 0.7);
         both(r, id_of("frontalis_middle_l"), 0.7);
         both(r, id_of("frontalis_outer_l"), 0.7);
         r[kJawId] = 0.5;
-    } else if (e == "anger") {
-        both(r, id_of("corrugator_l"), 0.8);
-        r[kOrbicularisOrisId] = 0.4;
-        both(r, id_of("levator_labii_superioris_l"), 0.2);
-        both(r, id_of("levator_labii_alaeque_nasi_l"), 0.3);
+    } else if (e == "anger") {  // AU 4 + 17 + 23 (+ AU 5 + 7 by the lids)
+        both(r, id_of("corrugator_l"), 1.0);
+        r[kOrbicularisOrisId] = 0.5;
         both(r, id_of("triangularis_l"), 0.2);
-    } else if (e == "contempt") {  // one side only (AU14 stand-in), the subject's left
-        r[static_cast<std::size_t>(id_of("zygomatic_major_l"))] = 0.3;
-        r[static_cast<std::size_t>(id_of("risorius_l"))] = 0.2;
+        both(r, id_of("mentalis_l"), 0.4);
+    } else if (e == "contempt") {  // one side only (AU 14 stand-in), the subject's left
+        r[static_cast<std::size_t>(id_of("zygomatic_major_l"))] = 0.4;
+        r[static_cast<std::size_t>(id_of("risorius_l"))] = 0.3;
     }
     return r;
 }

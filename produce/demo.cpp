@@ -23,6 +23,7 @@ struct BundledFace {
 const BundledFace kFaces[] = {
     {"mediapipe", "canonical_face_model_open_mouth.obj", "cm", nullptr},
     {"makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt"},
+    {"ict", "ict_face_only.obj", "cm", nullptr},
 };
 
 DemoFace demo_face(const BundledFace& f,

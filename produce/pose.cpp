@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "library/eyes.h"
 #include "library/posture.h"
 #include "library/tongue.h"
 #include "media/face_image.h"
@@ -52,8 +53,11 @@ render::Image face_picture(render::Renderer& renderer,
                            const Activations& a,
                            const rig::MouthParts* parts,
                            const rig::TongueActivations& tongue,
-                           render::View view) {
-    const auto posed = deformer.pose(a);
+                           render::View view,
+                           const rig::EyeActivations& eyes) {
+    auto posed = deformer.pose(a);
+    if (std::any_of(eyes.begin(), eyes.end(), [](double c) { return c != 0; }))
+        rig::pose_eyelids(rig::make_eyelids(face.rig, face.mesh.positions), eyes, posed);
     if (parts == nullptr) return media::render_face(renderer, face, posed, view, false);
     const auto extra = media::extra_parts(*parts, rig::pose_mouth_parts(*parts, deformer, a, tongue));
     return media::render_face(renderer, face, posed, view, false, &extra);
@@ -69,16 +73,19 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
     const rig::Deformer deformer(face.rig, face.mesh);
     render::Renderer renderer(tile_size, tile_size, render::kStillSamples);
     std::vector<media::SheetCell> cells;
-    auto cell = [&](const Activations& a, const rig::TongueActivations& tongue, std::string title, std::string detail) {
-        cells.push_back({face_picture(renderer, face, deformer, a, parts, tongue), std::move(title), std::move(detail)});
+    auto cell = [&](const Activations& a, const rig::TongueActivations& tongue, const rig::EyeActivations& eyes,
+                    std::string title, std::string detail) {
+        cells.push_back({face_picture(renderer, face, deformer, a, parts, tongue, render::View::Front, eyes),
+                         std::move(title), std::move(detail)});
     };
     if (content == SheetContent::Visemes) {
         for (int v = 0; v < library::kVisemeCount; ++v)
             cell(library::posture(lib, face.rig, v, mood, 1.0), library::tongue_posture(v),
+                 library::mixed_eyes(mood.weights_at(0.0)),
                  std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]), viseme_example(v));
     } else {
         for (int e = 0; e < library::kEmotionCount; ++e)
-            cell(lib.emotions[static_cast<std::size_t>(e)].contractions, {},
+            cell(lib.emotions[static_cast<std::size_t>(e)].contractions, {}, library::emotion_eyes(e),
                  std::string(library::kEmotionNames[static_cast<std::size_t>(e)]), "weight " + fixed(1.0, 1));
         columns = std::min(columns, 3);
     }

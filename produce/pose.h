@@ -9,6 +9,7 @@
 #include "library/animate.h"
 #include "library/viseme_library.h"
 #include "render/render.h"
+#include "rig/eyelids.h"
 #include "rig/measure.h"
 #include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
@@ -49,6 +50,7 @@ std::string viseme_example(int code);
 //! its example word, or the emotion and its weight; `columns` per row (emotions: at most three,
 //! so that the six make two rows).
 //! `parts`, when given, are drawn too (teeth, gums, tongue in each viseme's tongue posture, eyes).
+//! Each emotion has its eyelid and cheek channels (library/eyes.h); visemes those of `mood`.
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,
@@ -57,13 +59,15 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            int columns,
                            const rig::MouthParts* parts = nullptr);
 
-//! `face` posed with `a`, its mouth parts (if any) with `a` and `tongue`, rendered front on.
+//! `face` posed with `a` and its eyelid and cheek channels `eyes` (rig/eyelids.h), its mouth
+//! parts (if any) with `a` and `tongue`, rendered front on.
 render::Image face_picture(render::Renderer& renderer,
                            const rig::RiggedFace& face,
                            const rig::Deformer& deformer,
                            const Activations& a,
                            const rig::MouthParts* parts,
                            const rig::TongueActivations& tongue = {},
-                           render::View view = render::View::Front);
+                           render::View view = render::View::Front,
+                           const rig::EyeActivations& eyes = {});
 
 }  // namespace oris::produce

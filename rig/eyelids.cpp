@@ -1,0 +1,124 @@
+#include "rig/eyelids.h"
+
+#include <algorithm>
+#include <optional>
+#include <string>
+
+#include "rig/vocab/errors.h"
+#include "rig/vocab/math.h"
+
+namespace oris::rig {
+namespace {
+
+// Vertices within this many face scales below the upper-lid line still count as its margin.
+constexpr double kMarginToleranceFraction = 0.015;
+// Nothing farther behind the eye corners than this many face scales moves (the back of the head).
+constexpr double kDepthFraction = 0.15;
+
+struct Eye {
+    int outer, upper_outer, upper_inner, inner, lower_inner, lower_outer;  // iBUG points
+    int blink, cheek;                                                      // channels
+    double outward;                                                        // +1: +x is lateral
+};
+// Subject's right eye 36-41 (x < 0), left eye 42-47.
+constexpr Eye kEyes[2] = {{36, 37, 38, 39, 40, 41, kBlinkR, kCheekRaiseR, -1.0},
+                          {45, 44, 43, 42, 47, 46, kBlinkL, kCheekRaiseL, +1.0}};
+
+// A lid line: frame-coordinate points ordered by x; `at` interpolates linearly in x.
+struct Line {
+    std::vector<glm::dvec3> p;
+    std::optional<glm::dvec3> at(double x) const {
+        if (x < p.front().x || x > p.back().x) return std::nullopt;
+        for (std::size_t i = 0; i + 1 < p.size(); ++i)
+            if (x <= p[i + 1].x) {
+                const double t = p[i + 1].x > p[i].x ? (x - p[i].x) / (p[i + 1].x - p[i].x) : 0.0;
+                return p[i] + t * (p[i + 1] - p[i]);
+            }
+        return p.back();
+    }
+};
+
+Line make_line(std::vector<glm::dvec3> pts) {
+    std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
+    return {std::move(pts)};
+}
+
+}  // namespace
+
+double clamp_eye(int channel, double c) {
+    const auto& r = channel == kBlinkL || channel == kBlinkR ? kBlinkRange : kCheekRaiseRange;
+    return std::clamp(c, r[0], r[1]);
+}
+
+Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
+    const Frame& f = rig.frame;
+    const double s = rig.face_scale_mm;
+    auto to_frame = [&](const glm::dvec3& p) {
+        const glm::dvec3 d = p - f.origin;
+        return glm::dvec3(glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z));
+    };
+    auto to_mesh = [&](const glm::dvec3& d) { return d.x * f.x + d.y * f.y + d.z * f.z; };
+    auto point = [&](int i) {
+        const int v = rig.landmarks[i];
+        if (v < 0 || static_cast<std::size_t>(v) >= rest.size())
+            throw InvalidInput("eyelids: landmark " + std::to_string(i) + " is absent (the lids need 36-47)");
+        return to_frame(rest[static_cast<std::size_t>(v)]);
+    };
+    std::vector<glm::dvec3> local(rest.size());
+    for (std::size_t v = 0; v < rest.size(); ++v) local[v] = to_frame(rest[v]);
+    auto region = [&](std::size_t v) { return v < rig.labels.region.size() ? rig.labels.region[v] : 0; };
+
+    Eyelids lids;
+    const double upper_height = kUpperLidHeightFraction * s, tolerance = kMarginToleranceFraction * s;
+    const double radius = kCheekRadiusFraction * s;
+    for (const Eye& e : kEyes) {
+        const glm::dvec3 outer = point(e.outer), inner = point(e.inner);
+        const Line upper = make_line({outer, point(e.upper_outer), point(e.upper_inner), inner});
+        const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
+        const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
+        const glm::dvec3 lid_centre = 0.5 * (point(e.lower_outer) + point(e.lower_inner));
+        const glm::dvec2 cheek(lid_centre.x + e.outward * 0.03 * s, lid_centre.y - kCheekCentreBelowLidFraction * s);
+        auto& blink = lids.basis[static_cast<std::size_t>(e.blink)];
+        auto& raise = lids.basis[static_cast<std::size_t>(e.cheek)];
+        for (std::size_t v = 0; v < rest.size(); ++v) {
+            const glm::dvec3& p = local[v];
+            if (region(v) == 2 || p.z < front) continue;  // never the mouth interior or the back
+            const auto u = upper.at(p.x), l = lower.at(p.x);
+            // Upper lid: from the margin (weight 1) to the crease (0), brought down onto the
+            // lower lid at the same x; the corners, where the lines meet, do not move.
+            if (u && l && region(v) == 0) {
+                const double h = p.y - u->y;
+                if (h >= -tolerance && h < upper_height) {
+                    const double w = 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));
+                    const glm::dvec3 d = w * (*l - *u);
+                    if (glm::length(d) > 0) {
+                        blink.vertex.push_back(static_cast<int>(v));
+                        blink.displacement.push_back(to_mesh(d));
+                    }
+                }
+            }
+            // Cheek raiser: skin below the lower lid (beyond the corners: below the corner).
+            if (region(v) != 0) continue;
+            const double below = l ? l->y : (p.x * e.outward > outer.x * e.outward ? outer.y : inner.y);
+            if (p.y > below + tolerance) continue;
+            const double d = glm::length(glm::dvec2(p.x, p.y) - cheek);
+            if (d >= radius) continue;
+            const double b = (1 - (d / radius) * (d / radius)) * (1 - (d / radius) * (d / radius));
+            raise.vertex.push_back(static_cast<int>(v));
+            raise.displacement.push_back(to_mesh(glm::dvec3(0.0, kCheekRaiseFraction * s * b, 0.0)));
+        }
+    }
+    return lids;
+}
+
+void pose_eyelids(const Eyelids& lids, const EyeActivations& c, std::vector<glm::dvec3>& posed) {
+    for (int ch = 0; ch < kEyeActuatorCount; ++ch) {
+        const double k = clamp_eye(ch, c[static_cast<std::size_t>(ch)]);
+        if (k == 0) continue;
+        const auto& b = lids.basis[static_cast<std::size_t>(ch)];
+        for (std::size_t i = 0; i < b.vertex.size(); ++i)
+            posed[static_cast<std::size_t>(b.vertex[i])] += k * b.displacement[i];
+    }
+}
+
+}  // namespace oris::rig

@@ -9,6 +9,7 @@
 #include "library/morph_targets.h"
 #include "library/viseme_library.h"
 #include "produce/animate_to_video.h"
+#include "produce/pose.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
@@ -25,7 +26,8 @@ void add_animate_command(CLI::App& app, Report& report) {
                                   dictionary, names = "dectalk", curves_format = "oris";
         double fps = 30, speech_weight = 1.0;
         int width = 640, height = 480;
-        bool words = false;
+        bool words = false, no_blinks = false;
+        std::uint64_t blink_seed = 1;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--library",
@@ -60,6 +62,9 @@ void add_animate_command(CLI::App& app, Report& report) {
                     o->emotion_track,
                     "timed emotion track: lines 'time_s emotion weight'")
         ->check(CLI::ExistingFile);
+    cmd->add_flag("--no-blinks", o->no_blinks, "no spontaneous blinks (on by default)");
+    cmd->add_option("--blink-seed", o->blink_seed, "seed of the blink timing (the same seed, the same blinks)")
+        ->capture_default_str();
     cmd->add_option("--speech-weight", o->speech_weight, "viseme weight w_V")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
@@ -98,6 +103,8 @@ void add_animate_command(CLI::App& app, Report& report) {
         ao.interpolation = library::parse_interpolation(o->interpolation);
         ao.fps = o->fps;
         ao.speech_weight = o->speech_weight;
+        ao.blinks = !o->no_blinks;
+        ao.blink.seed = o->blink_seed;
         const auto view = render::parse_view(o->view);
         speech::TranscriptOptions to;
         if (!o->format.empty()) to.format = speech::parse_transcript_format(o->format);
@@ -125,7 +132,8 @@ void add_animate_command(CLI::App& app, Report& report) {
             out.glb_targets = library::named_entries(library::parse_name_set(o->names), lib, face.rig);
             if (!o->audio.empty()) out.audio = produce::AudioTrack{o->audio, {}, 0};
         } else if (!o->out.empty()) {
-            out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}};
+            out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}, {}};
+            out.video->parts = produce::bundled_mouth_parts(face, samples_dir());
             if (!o->audio.empty()) out.video->audio = produce::AudioTrack{o->audio, {}, 0};
         }
         out.curves = o->curves;

@@ -13,6 +13,7 @@
 #include "library/animate.h"
 #include "library/morph_targets.h"
 #include "produce/animate_to_video.h"
+#include "produce/pose.h"
 #include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "rig/vocab/atomic_file.h"
@@ -29,6 +30,7 @@ struct AnimateArgs {
     std::string library, rig, emotion, view = "front", curves, names = "dectalk", curves_format = "oris";
     double fps = 30;
     int width = 640, height = 480;
+    bool no_blinks = false;
 };
 
 void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
@@ -37,6 +39,7 @@ void add_animate_options(CLI::App* cmd, AnimateArgs& a) {
     cmd->add_option("--rig", a.rig, "rig file (default: samples/makehuman/rig.json)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--emotion", a.emotion, "constant emotion, e.g. happiness:0.6");
+    cmd->add_flag("--no-blinks", a.no_blinks, "no spontaneous blinks (on by default)");
     cmd->add_option("--fps", a.fps, "frames per second")
         ->capture_default_str()
         ->check(CLI::Range(1.0, 240.0));
@@ -72,13 +75,15 @@ produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
     const auto lib = produce::library_or_starter(a.library, face);
     library::AnimateOptions ao;
     ao.fps = a.fps;
+    ao.blinks = !a.no_blinks;
     produce::AnimateOutputs outputs;
     if (lower_extension(out) == ".glb") {
         outputs.glb = out;
         outputs.glb_targets = library::named_entries(library::parse_name_set(a.names), lib, face.rig);
         outputs.audio = std::move(audio);
     } else if (!out.empty()) {
-        outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio)};
+        outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio), {}};
+        outputs.video->parts = produce::bundled_mouth_parts(face, samples_dir());
     }
     outputs.curves = a.curves;
     outputs.curves_format = produce::parse_curves_format(a.curves_format);

@@ -246,6 +246,7 @@ DominanceTable default_dominance() {
 }
 
 void AnimateOptions::validate() const {
+    if (blinks) blink.validate();
     if (!(fps > 0 && fps <= 1000))
         throw InvalidInput("fps: " + std::to_string(fps) + " outside (0, 1000]");
     if (!(speech_weight >= 0 && speech_weight <= 1))
@@ -418,9 +419,29 @@ std::vector<AnimationFrame> animate_at(const speech::PhonemeTimeline& timeline,
     auto speech = speech_trajectory(keys, times, options);
     enforce_closures(speech, keys, times, options.closure_window_fraction, 0.5 / options.fps);
     const auto blended = blend_emotion(speech, keys, times, mood, lib, options);
+    const auto eyes = eye_track(mood, options, times);
     std::vector<AnimationFrame> frames(times.size());
-    for (std::size_t i = 0; i < times.size(); ++i) frames[i] = {times[i], blended[i]};
+    for (std::size_t i = 0; i < times.size(); ++i) frames[i] = {times[i], blended[i], eyes[i]};
     return frames;
+}
+
+std::vector<rig::EyeActivations> eye_track(const EmotionTrack& mood,
+                                           const AnimateOptions& options,
+                                           const std::vector<double>& times) {
+    std::vector<double> starts;
+    if (options.blinks && !times.empty())
+        starts = blink_starts(*std::max_element(times.begin(), times.end()) + 1.0 / options.fps, options.blink);
+    std::vector<rig::EyeActivations> out(times.size());
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        auto e = mixed_eyes(mood.weights_at(times[i]));
+        const double closure = blink_closure(starts, times[i], options.blink);
+        for (int c : {rig::kBlinkL, rig::kBlinkR}) {
+            auto& b = e[static_cast<std::size_t>(c)];
+            b = b + closure * (1 - b);
+        }
+        out[i] = e;
+    }
+    return out;
 }
 
 std::vector<AnimationFrame> animate(const speech::PhonemeTimeline& timeline,

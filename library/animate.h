@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "speech/transcript.h"
+#include "library/eyes.h"
 #include "library/viseme_library.h"
 #include "rig/vocab/muscles.h"
 
@@ -81,6 +82,9 @@ struct AnimateOptions {
     //! the segment around its centre (cosine window, flat for half a frame period at the key).
     double closure_window_fraction = 1.0;
     Limits limits;
+    //! Spontaneous blinks on both eyes (library/eyes.h), on by default (`--no-blinks` turns them off).
+    bool blinks = true;
+    BlinkOptions blink;
     //! \throw oris::InvalidInput naming the field (fps <= 0, a weight outside [0, 1], ...).
     void validate() const;
 };
@@ -131,7 +135,16 @@ std::vector<Activations> blend_emotion(const std::vector<Activations>& speech,
 struct AnimationFrame {
     double time_s = 0;
     Activations contractions;
+    //! The eyelid and cheek channels (rig/eyelids.h): the emotions' (mixed_eyes), with the blinks
+    //! closing both lids over them: blink = e + closure * (1 - e).
+    rig::EyeActivations eyes{};
 };
+
+//! The eye channels at each time of `times`: the mood's, and blinks if options.blinks (their
+//! starts by blink_starts over the clip, which lasts until the last time plus one frame).
+std::vector<rig::EyeActivations> eye_track(const EmotionTrack& mood,
+                                           const AnimateOptions& options,
+                                           const std::vector<double>& times);
 
 //! Frames at n / fps for n = 0 .. ceil(end * fps) - 1 (at least one frame).
 std::vector<double> frame_times(double duration_s, double fps);

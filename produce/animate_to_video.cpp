@@ -1,5 +1,8 @@
 #include "produce/animate_to_video.h"
 
+#include "library/tongue.h"
+#include "rig/eyelids.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -158,12 +161,26 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
     // Poses every frame, measures its lips, and hands it to the encoder and the meshes folder.
     auto pose_frames = [&](media::VideoEncoder* video, render::Renderer* renderer) {
         if (!outputs.meshes.empty()) fs::create_directories(outputs.meshes);
+        const auto lids = rig::make_eyelids(face.rig, face.mesh.positions);
+        const rig::MouthParts* parts = video && outputs.video->parts ? &*outputs.video->parts : nullptr;
+        std::vector<rig::TongueActivations> tongue;
+        if (parts) {
+            std::vector<double> times;
+            for (const auto& f : frames) times.push_back(f.time_s);
+            tongue = library::tongue_track(timeline, times);
+        }
         std::vector<glm::dvec3> posed;
         for (std::size_t i = 0; i < frames.size(); ++i) {
             deformer.pose(frames[i].contractions, posed);
+            rig::pose_eyelids(lids, frames[i].eyes, posed);
             report.lips[i] = rig::measure_lips(face.rig, posed, face.mesh.positions);
-            if (video)
+            if (video && parts) {
+                const auto extra = media::extra_parts(
+                    *parts, rig::pose_mouth_parts(*parts, deformer, frames[i].contractions, tongue[i]));
+                video->add(media::render_face(*renderer, face, posed, outputs.video->view, false, &extra));
+            } else if (video) {
                 video->add(media::render_face(*renderer, face, posed, outputs.video->view, false));
+            }
             if (!outputs.meshes.empty()) {
                 char name[32];
                 std::snprintf(name, sizeof name, "frame_%05zu.obj", i);

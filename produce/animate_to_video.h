@@ -15,6 +15,7 @@
 #include "produce/curves_formats.h"
 #include "library/viseme_library.h"
 #include "render/render.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 #include "rig/vocab/lip_dimensions.h"
 #include "speech/transcript.h"
@@ -34,6 +35,8 @@ struct VideoRequest {
     int width = 640, height = 480;
     render::View view = render::View::Front;
     std::optional<AudioTrack> audio;
+    //! Teeth, gums, tongue and eyes drawn in every frame (the tongue by library::tongue_track).
+    std::optional<rig::MouthParts> parts;
 };
 
 //! The per-frame curves CSV: `time_s`, then the contractions (`oris animate`) or not (`oris say`,

@@ -3,6 +3,7 @@
 #include "library/starter.h"
 #include "media/face_image.h"
 #include "produce/pose.h"
+#include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/deform.h"
 #include "rig/landmarks.h"
@@ -50,8 +51,10 @@ DemoFace demo_face(const BundledFace& f,
     const auto face = rig::load_rigged_face(report.rig);
     const rig::Deformer deformer(face.rig, face.mesh);
     // teeth, gums, tongue and eyes from the bundled asset, placed from the landmarks
-    const auto parts = rig::place_mouth_parts(
-        face.rig, face.mesh, rig::read_parts_asset(rig::bundled_parts_asset(samples), rig::parse_unit("cm")));
+    std::string why;
+    const auto placed_parts = bundled_mouth_parts(face, samples, &why);
+    if (!placed_parts) throw InvalidInput(f.name + std::string(": mouth parts: ") + why);
+    const auto& parts = *placed_parts;
     std::size_t written = 1;
     // 2. Neutral from three views, with the muscles drawn.
     for (auto [view, name] : {std::pair{render::View::Front, "front"},

@@ -8,6 +8,7 @@
 #include "media/face_image.h"
 #include "rig/deform.h"
 #include "rig/mesh.h"
+#include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
 #include "speech/phone_table.h"
@@ -90,6 +91,20 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
         columns = std::min(columns, 3);
     }
     return {media::labelled_sheet(cells, columns), cells.size()};
+}
+
+std::optional<rig::MouthParts> bundled_mouth_parts(const rig::RiggedFace& face,
+                                                   const std::filesystem::path& samples,
+                                                   std::string* why) {
+    try {
+        return rig::place_mouth_parts(
+            face.rig, face.mesh, rig::read_parts_asset(rig::bundled_parts_asset(samples), rig::parse_unit("cm")));
+    } catch (const InvalidInput& e) {
+        if (why) *why = e.what();
+    } catch (const IoError& e) {
+        if (why) *why = e.what();
+    }
+    return std::nullopt;
 }
 
 }  // namespace oris::produce

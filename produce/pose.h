@@ -4,6 +4,7 @@
 //! (`oris library sheet`).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "library/animate.h"
@@ -69,5 +70,11 @@ render::Image face_picture(render::Renderer& renderer,
                            const rig::TongueActivations& tongue = {},
                            render::View view = render::View::Front,
                            const rig::EyeActivations& eyes = {});
+
+//! The bundled teeth, gums, tongue and eyes (rig::bundled_parts_asset under `samples`) placed on
+//! `face`; none (and `why` says so, if given) when the asset is missing or cannot be placed.
+std::optional<rig::MouthParts> bundled_mouth_parts(const rig::RiggedFace& face,
+                                                   const std::filesystem::path& samples,
+                                                   std::string* why = nullptr);
 
 }  // namespace oris::produce

@@ -12,6 +12,10 @@ namespace {
 
 // Vertices within this many face scales below the upper-lid line still count as its margin.
 constexpr double kMarginToleranceFraction = 0.015;
+// A closed lid overlaps the lower lid by this many face scales at the widest part of the eye (less
+// toward the corners), a little in front of it: the lid lines are chords of the curved margins,
+// and a lid stopping on them would leave a slit.
+constexpr double kOverlapFraction = 0.012, kOverlapForwardFraction = 0.004;
 // Nothing farther behind the eye corners than this many face scales moves (the back of the head).
 constexpr double kDepthFraction = 0.15;
 
@@ -77,6 +81,9 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
         const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
         const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
         const glm::dvec3 lid_centre = 0.5 * (point(e.lower_outer) + point(e.lower_inner));
+        double widest = 0;
+        for (const auto& q : upper.p)
+            if (const auto lq = lower.at(q.x)) widest = std::max(widest, q.y - lq->y);
         const glm::dvec2 cheek(lid_centre.x + e.outward * 0.03 * s, lid_centre.y - kCheekCentreBelowLidFraction * s);
         auto& blink = lids.basis[static_cast<std::size_t>(e.blink)];
         auto& raise = lids.basis[static_cast<std::size_t>(e.cheek)];
@@ -90,7 +97,9 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
                 const double h = p.y - u->y;
                 if (h >= -tolerance && h < upper_height) {
                     const double w = 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));
-                    const glm::dvec3 d = w * (*l - *u);
+                    const double taper = widest > 0 ? std::clamp((u->y - l->y) / widest, 0.0, 1.0) : 0.0;
+                    const glm::dvec3 overlap(0.0, -kOverlapFraction * s * taper, kOverlapForwardFraction * s * taper);
+                    const glm::dvec3 d = w * (*l - *u + overlap);
                     if (glm::length(d) > 0) {
                         blink.vertex.push_back(static_cast<int>(v));
                         blink.displacement.push_back(to_mesh(d));

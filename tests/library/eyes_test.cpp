@@ -1,0 +1,131 @@
+#include "library/eyes.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "library/animate.h"
+#include "rig/eyelids.h"
+#include "rig/vocab/errors.h"
+#include "support/faces.h"
+
+namespace oris::library {
+namespace {
+
+//! Posing is linear and exact: a zero channel leaves the muscles' pose bit for bit.
+TEST(Eyelids, ZeroChannelsLeaveTheRestExactly) {
+    for (const auto& name : test::rig_face_names()) {
+        const auto& f = test::face(name);
+        const auto lids = rig::make_eyelids(f.rig(), f.mesh().positions);
+        auto posed = f.mesh().positions;
+        rig::pose_eyelids(lids, {}, posed);
+        EXPECT_EQ(posed, f.mesh().positions) << name;
+        for (const auto& b : lids.basis) EXPECT_FALSE(b.vertex.empty()) << name;
+    }
+}
+
+//! A full blink brings the upper-lid landmarks 37, 38 / 43, 44 down onto the lower lid line (the
+//! lids overlap by at most kMaxOverlapMm), and the lower lid does not move.
+TEST(Eyelids, ABlinkClosesTheUpperLidOntoTheLowerLid) {
+    constexpr double kMaxOverlapMm = 1.5;
+    for (const auto& name : test::rig_face_names()) {
+        const auto& f = test::face(name);
+        const auto& rig = f.rig();
+        const auto lids = rig::make_eyelids(rig, f.mesh().positions);
+        auto closed = f.mesh().positions;
+        rig::pose_eyelids(lids, {1.0, 1.0, 0.0, 0.0}, closed);
+        auto y = [&](const std::vector<glm::dvec3>& p, int point) {
+            return glm::dot(p[static_cast<std::size_t>(rig.landmarks[point])] - rig.frame.origin, rig.frame.y);
+        };
+        // upper point -> the lower point under it (iBUG: 37 over 41, 38 over 40, 43 over 47, 44 over 46)
+        for (auto [up, low] : {std::pair{37, 41}, {38, 40}, {43, 47}, {44, 46}}) {
+            const double open = y(f.mesh().positions, up) - y(f.mesh().positions, low);
+            EXPECT_GT(open, 0) << name;
+            const double gap = y(closed, up) - y(closed, low);
+            EXPECT_LT(gap, 0.1 * open) << name << " " << up << " stays " << gap << " mm above " << low;
+            EXPECT_GT(gap, -kMaxOverlapMm) << name << " " << up;
+            EXPECT_EQ(closed[static_cast<std::size_t>(rig.landmarks[low])],
+                      f.mesh().positions[static_cast<std::size_t>(rig.landmarks[low])]);
+        }
+        // half a blink: half way
+        auto half = f.mesh().positions;
+        rig::pose_eyelids(lids, {0.5, 0.5, 0.0, 0.0}, half);
+        for (int up : {37, 38, 43, 44})
+            EXPECT_NEAR(y(half, up) - y(f.mesh().positions, up), 0.5 * (y(closed, up) - y(f.mesh().positions, up)), 1e-9);
+    }
+}
+
+//! The cheek raiser lifts the cheek and the lower lid, not the upper lid; contractions clamp.
+TEST(Eyelids, TheCheekRaiserLiftsTheCheekAndLowerLid) {
+    const auto& f = test::face("ict");
+    const auto& rig = f.rig();
+    const auto lids = rig::make_eyelids(rig, f.mesh().positions);
+    auto raised = f.mesh().positions, over = f.mesh().positions;
+    rig::pose_eyelids(lids, {0.0, 0.0, 1.0, 1.0}, raised);
+    rig::pose_eyelids(lids, {0.0, 0.0, 5.0, 5.0}, over);
+    EXPECT_EQ(raised, over);
+    auto dy = [&](int point) {
+        const auto v = static_cast<std::size_t>(rig.landmarks[point]);
+        return glm::dot(raised[v] - f.mesh().positions[v], rig.frame.y);
+    };
+    for (int low : {40, 41, 46, 47}) EXPECT_GT(dy(low), 0.2);
+    for (int up : {37, 38, 43, 44}) EXPECT_EQ(dy(up), 0.0);
+}
+
+//! Blink timing: the same seed gives the same blinks; intervals average 3-4 s with spread; each
+//! blink keeps the lid more than half closed for 100-150 ms.
+TEST(Blinks, NaturalTimingDeterministicBySeed) {
+    BlinkOptions o;
+    const auto a = blink_starts(600.0, o), b = blink_starts(600.0, o);
+    EXPECT_EQ(a, b);
+    o.seed = 2;
+    EXPECT_NE(blink_starts(600.0, o), a);
+    o.seed = 1;
+    ASSERT_GT(a.size(), 100u);
+    double sum = 0, sum2 = 0, shortest = 1e9;
+    for (std::size_t i = 1; i < a.size(); ++i) {
+        const double d = a[i] - a[i - 1];
+        sum += d;
+        sum2 += d * d;
+        shortest = std::min(shortest, d);
+    }
+    const double n = static_cast<double>(a.size() - 1), mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+    EXPECT_GT(mean, 3.0);
+    EXPECT_LT(mean, 4.0);
+    EXPECT_GT(sd / mean, 0.3);  // not a metronome
+    EXPECT_GE(shortest, o.min_interval_s - 1e-9);  // start times are sums: rounding
+    EXPECT_GE(a.front(), o.first_after_s);
+    // closure above one half, sampled every 1 ms
+    constexpr double kStep = 0.001;
+    double closed = 0;
+    for (double t = a[0]; t < a[0] + 0.5; t += kStep) closed += blink_closure(a, t, o) > 0.5 ? kStep : 0;
+    EXPECT_GT(closed, 0.100);
+    EXPECT_LT(closed, 0.150);
+    EXPECT_EQ(blink_closure(a, a[0] - 0.01, o), 0.0);
+    EXPECT_EQ(blink_closure(a, a[0] + o.closing_s + 0.5 * o.closed_s, o), 1.0);
+}
+
+//! The animator's eye track: blinks on by default and closing both lids over an emotion's raised
+//! lids; off, the emotion's own channels only.
+TEST(Blinks, TheAnimatorsEyeTrack) {
+    AnimateOptions on, off;
+    off.blinks = false;
+    const auto mood = parse_emotion("surprise:1");
+    std::vector<double> times;
+    for (int i = 0; i < 300; ++i) times.push_back(i / 30.0);
+    const auto with = eye_track(mood, on, times), without = eye_track(mood, off, times);
+    double most = -1;
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        EXPECT_EQ(without[i], emotion_eyes(emotion_index("surprise")));
+        EXPECT_GE(with[i][rig::kBlinkL], without[i][rig::kBlinkL]);
+        EXPECT_EQ(with[i][rig::kBlinkL], with[i][rig::kBlinkR]);
+        most = std::max(most, with[i][rig::kBlinkL]);
+    }
+    EXPECT_GT(most, 0.9);  // a 10-s clip at 30 fps shows some blink nearly shut
+    AnimateOptions bad;
+    bad.blink.closing_s = 0;
+    EXPECT_THROW(bad.validate(), oris::InvalidInput);
+}
+
+}  // namespace
+}  // namespace oris::library

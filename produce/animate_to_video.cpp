@@ -161,8 +161,8 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
     // Poses every frame, measures its lips, and hands it to the encoder and the meshes folder.
     auto pose_frames = [&](media::VideoEncoder* video, render::Renderer* renderer) {
         if (!outputs.meshes.empty()) fs::create_directories(outputs.meshes);
-        const auto lids = rig::make_eyelids(face.rig, face.mesh.positions);
         const rig::MouthParts* parts = video && outputs.video->parts ? &*outputs.video->parts : nullptr;
+        const auto lids = rig::make_eyelids(face.rig, face.mesh.positions, parts);
         std::vector<rig::TongueActivations> tongue;
         if (parts) {
             std::vector<double> times;

@@ -58,7 +58,7 @@ render::Image face_picture(render::Renderer& renderer,
                            const rig::EyeActivations& eyes) {
     auto posed = deformer.pose(a);
     if (std::any_of(eyes.begin(), eyes.end(), [](double c) { return c != 0; }))
-        rig::pose_eyelids(rig::make_eyelids(face.rig, face.mesh.positions), eyes, posed);
+        rig::pose_eyelids(rig::make_eyelids(face.rig, face.mesh.positions, parts), eyes, posed);
     if (parts == nullptr) return media::render_face(renderer, face, posed, view, false);
     const auto extra = media::extra_parts(*parts, rig::pose_mouth_parts(*parts, deformer, a, tongue));
     return media::render_face(renderer, face, posed, view, false, &extra);

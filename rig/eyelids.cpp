@@ -54,7 +54,7 @@ double clamp_eye(int channel, double c) {
     return std::clamp(c, r[0], r[1]);
 }
 
-Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
+Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const MouthParts* parts) {
     const Frame& f = rig.frame;
     const double s = rig.face_scale_mm;
     auto to_frame = [&](const glm::dvec3& p) {
@@ -71,6 +71,18 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
     std::vector<glm::dvec3> local(rest.size());
     for (std::size_t v = 0; v < rest.size(); ++v) local[v] = to_frame(rest[v]);
     auto region = [&](std::size_t v) { return v < rig.labels.region.size() ? rig.labels.region[v] : 0; };
+    std::vector<glm::dvec3> eyeballs;  // frame coordinates
+    if (parts)
+        for (std::size_t i = 0; i < parts->rest.size(); ++i)
+            if (parts->kind[i] == PartKind::Sclera || parts->kind[i] == PartKind::Iris) eyeballs.push_back(to_frame(parts->rest[i]));
+    // How far forward a closed-lid point at frame (x, y, z) must come to clear the eyeballs.
+    const double near = 0.02 * s, clearance = kLidEyeClearanceFraction * s;
+    auto forward_needed = [&](const glm::dvec3& p) {
+        double need = 0;
+        for (const auto& q : eyeballs)
+            if (glm::length(glm::dvec2(q.x - p.x, q.y - p.y)) < near) need = std::max(need, q.z + clearance - p.z);
+        return need;
+    };
 
     Eyelids lids;
     const double upper_height = kUpperLidHeightFraction * s, tolerance = kMarginToleranceFraction * s;
@@ -99,7 +111,8 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest) {
                     const double w = 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));
                     const double taper = widest > 0 ? std::clamp((u->y - l->y) / widest, 0.0, 1.0) : 0.0;
                     const glm::dvec3 overlap(0.0, -kOverlapFraction * s * taper, kOverlapForwardFraction * s * taper);
-                    const glm::dvec3 d = w * (*l - *u + overlap);
+                    glm::dvec3 d = w * (*l - *u + overlap);
+                    if (!eyeballs.empty()) d.z += forward_needed(p + d);
                     if (glm::length(d) > 0) {
                         blink.vertex.push_back(static_cast<int>(v));
                         blink.displacement.push_back(to_mesh(d));

@@ -15,6 +15,7 @@
 #include <glm/glm.hpp>
 
 #include "rig/deform.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig.h"
 
 namespace oris::rig {
@@ -43,9 +44,14 @@ struct Eyelids {
     std::array<SparseBasis, kEyeActuatorCount> basis;  //!< mm at c = 1
 };
 
-//! Builds the eyelid and cheek fields of `rig` on its rest (cut) mesh `rest`.
+//! A closed lid keeps this far (face scales) in front of the eyeballs, when they are given.
+inline constexpr double kLidEyeClearanceFraction = 0.006;
+
+//! Builds the eyelid and cheek fields of `rig` on its rest (cut) mesh `rest`. With `parts`, the
+//! closed lid is brought forward wherever it would lie behind the eyeballs' surface (sclera and
+//! iris) plus kLidEyeClearanceFraction.
 //! \throw oris::InvalidInput naming the landmark when an eye landmark 36-47 is absent.
-Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest);
+Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const MouthParts* parts = nullptr);
 
 //! Adds the channels' displacements (contractions clamped to their ranges) to `posed`.
 //! \pre posed has the rig's (cut) vertex count.

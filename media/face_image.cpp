@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "media/detail/canvas.h"
+#include "rig/lip_regions.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::media {
@@ -45,6 +46,28 @@ std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
     return {centre, radius};
 }
 
+std::vector<float> lip_border_distances(const rig::RiggedFace& face) {
+    const auto& rig = face.rig;
+    const auto border = rig::vermilion_border(face.mesh, rig.landmarks, rig.frame);
+    std::vector<float> out(face.mesh.positions.size());
+    for (std::size_t v = 0; v < out.size(); ++v) {
+        const unsigned char r = v < rig.labels.region.size() ? rig.labels.region[v] : 0;
+        if (r == 2) {  // the interior meets the lips
+            out[v] = 1.0f;
+        } else if (r == 0 || r == 1) {
+            const glm::dvec3 d = face.mesh.positions[v] - rig.frame.origin;
+            const glm::dvec2 p(glm::dot(d, rig.frame.x), glm::dot(d, rig.frame.y));
+            const double dist = rig::distance_to_loop(p, border);
+            const bool inside = rig::inside_loop(p, border);
+            // a lip vertex by its signed distance; skin inside the curve (behind the lips) is skin
+            out[v] = static_cast<float>(r == 1 ? (inside ? dist : -dist) : (inside ? -1.0 : -dist));
+        } else {
+            out[v] = -1.0f;  // the eyes meet skin
+        }
+    }
+    return out;
+}
+
 render::Image render_face(render::Renderer& renderer,
                           const rig::RiggedFace& face,
                           const std::vector<glm::dvec3>& positions,
@@ -56,6 +79,7 @@ render::Image render_face(render::Renderer& renderer,
     rm.triangles = rig::triangulate(face.mesh);
     rm.regions.reserve(positions.size());
     for (auto r : face.rig.labels.region) rm.regions.push_back(static_cast<render::Region>(r));
+    rm.lip_border_mm = lip_border_distances(face);
     double backdrop_depth = 0.14 * face.rig.face_scale_mm;  // behind the lip centre, mm
     if (parts != nullptr) {
         // the parts replace a modelled mouth cavity (its wedges would stand in front of the
@@ -72,6 +96,7 @@ render::Image render_face(render::Renderer& renderer,
         const int first = static_cast<int>(rm.positions.size());
         rm.positions.insert(rm.positions.end(), parts->positions.begin(), parts->positions.end());
         rm.regions.insert(rm.regions.end(), parts->regions.begin(), parts->regions.end());
+        rm.lip_border_mm.insert(rm.lip_border_mm.end(), parts->positions.size(), -1.0f);
         for (const auto& t : parts->triangles) rm.triangles.push_back({first + t[0], first + t[1], first + t[2]});
     }
     // A mesh whose mouth is an open hole (no interior geometry) gets a dark backdrop disc behind
@@ -87,6 +112,7 @@ render::Image render_face(render::Renderer& renderer,
         constexpr int kSegments = 32;
         rm.positions.push_back(c);
         rm.regions.push_back(render::Region::Interior);
+        rm.lip_border_mm.insert(rm.lip_border_mm.end(), kSegments + 1, 1.0f);
         for (int i = 0; i < kSegments; ++i) {
             const double t = 2 * std::numbers::pi * i / kSegments;
             rm.positions.push_back(c + 0.55 * oo.semi_axes.x * std::cos(t) * fr.x +

@@ -35,6 +35,12 @@ inline constexpr double kMarginBelowChin = 0.08;
 //! The sphere (centre, radius in mm) that frames `face` from forehead to chin.
 std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face);
 
+//! Per rest vertex of `face`, its signed distance (mm) to the vermilion border
+//! (rig::vermilion_border) in the face plane for the renderer's lip colouring
+//! (render::RenderMesh::lip_border_mm): > 0 on the lips, < 0 on the skin (and on skin behind the
+//! lips), 1 on the mouth interior, -1 on the eyes.
+std::vector<float> lip_border_distances(const rig::RiggedFace& face);
+
 //! Renders `positions` (the rig's cut mesh) with the rig's regions, framed forehead to chin;
 //! muscles as segments if asked; `parts` (teeth, tongue, eyes) drawn with it when given.
 render::Image render_face(render::Renderer& renderer,

@@ -334,13 +334,16 @@ constexpr const char* kMeshVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in uint a_region;
+layout(location = 3) in vec2 a_lip;  // signed distance to the lip border (mm, > 0 inside), weight
 uniform mat4 u_view;
 uniform mat4 u_projection;
 uniform vec3 u_albedo[8];  // linear
 out vec3 v_position;       // view space
 out vec3 v_normal;         // view space
 out vec3 v_albedo;
+out vec2 v_lip;
 void main() {
+    v_lip = a_lip;
     vec4 p = u_view * vec4(a_position, 1.0);
     v_position = p.xyz;
     v_normal = mat3(u_view) * a_normal;  // the view is rigid, so no inverse transpose
@@ -353,6 +356,8 @@ constexpr const char* kMeshFragmentShader = R"(#version 330 core
 in vec3 v_position;
 in vec3 v_normal;
 in vec3 v_albedo;
+in vec2 v_lip;
+uniform vec3 u_albedo[8];  // linear
 out vec4 o_colour;
 // view space. Classic: one key light at the upper left of the camera. Portrait: the key light
 // stands high (about 40 degrees above the camera) and to the left, so that brow raises, frowns
@@ -375,7 +380,10 @@ void main() {
     float ambient = (portrait ? 0.12 : 0.16) + 0.06 * n.y;  // a faint sky/ground split
     vec3 h = normalize(kLight + v);
     float specular = portrait ? 0.12 * pow(max(dot(n, h), 0.0), 28.0) : 0.10 * pow(max(dot(n, h), 0.0), 24.0);
-    vec3 linear = v_albedo * (ambient + (portrait ? 0.80 : 0.84) * diffuse + fill) + vec3(specular);
+    // Skin and lip: the colour changes where the interpolated distance to the lip border crosses
+    // zero (antialiased over 0.3 mm), not along the triangle edges between lip and skin vertices.
+    vec3 albedo = mix(v_albedo, mix(u_albedo[0], u_albedo[1], smoothstep(-0.15, 0.15, v_lip.x)), v_lip.y);
+    vec3 linear = albedo * (ambient + (portrait ? 0.80 : 0.84) * diffuse + fill) + vec3(specular);
     o_colour = vec4(pow(clamp(linear, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
 }
 )";
@@ -658,6 +666,12 @@ void validate(const RenderMesh& mesh, const RenderOptions& options) {
     for (std::size_t i = 0; i < n; ++i)
         if (!finite(mesh.positions[i]))
             throw InvalidInput("RenderMesh.positions[" + std::to_string(i) + "] is not finite");
+    if (!mesh.lip_border_mm.empty() && mesh.lip_border_mm.size() != mesh.positions.size())
+        throw InvalidInput("RenderMesh.lip_border_mm: has " + std::to_string(mesh.lip_border_mm.size()) +
+                           " values for " + std::to_string(mesh.positions.size()) + " vertices");
+    for (std::size_t i = 0; i < mesh.lip_border_mm.size(); ++i)
+        if (!std::isfinite(mesh.lip_border_mm[i]))
+            throw InvalidInput("RenderMesh.lip_border_mm[" + std::to_string(i) + "] is not finite");
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
         for (int k = 0; k < 3; ++k) {
             const int v = mesh.triangles[t][static_cast<std::size_t>(k)];
@@ -808,12 +822,15 @@ void Renderer::Impl::create_pipelines() {
     gl.BindVertexArray(mesh_vao);
     gl.GenBuffers(1, &vertex_vbo);
     gl.BindBuffer(GL_ARRAY_BUFFER, vertex_vbo);
-    constexpr GLsizei stride = 6 * sizeof(float);
+    constexpr GLsizei stride = 8 * sizeof(float);
     gl.EnableVertexAttribArray(0);
     gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
     gl.EnableVertexAttribArray(1);
     gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
                            reinterpret_cast<const void*>(3 * sizeof(float)));
+    gl.EnableVertexAttribArray(3);
+    gl.VertexAttribPointer(3, 2, GL_FLOAT, GL_FALSE, stride,
+                           reinterpret_cast<const void*>(6 * sizeof(float)));
     gl.GenBuffers(1, &region_vbo);
     gl.BindBuffer(GL_ARRAY_BUFFER, region_vbo);
     gl.EnableVertexAttribArray(2);
@@ -850,17 +867,21 @@ void Renderer::Impl::upload_mesh(const RenderMesh& mesh) {
         const glm::dvec3 face = glm::cross(p1 - p0, p2 - p0);
         for (int v : t) normals[static_cast<std::size_t>(v)] += face;
     }
-    vertices.resize(6 * n);
+    vertices.resize(8 * n);
     for (std::size_t i = 0; i < n; ++i) {
         const double len = glm::length(normals[i]);
         const glm::dvec3 normal = len > 0.0 ? normals[i] / len : glm::dvec3(0.0);
-        float* v = &vertices[6 * i];
+        float* v = &vertices[8 * i];
         v[0] = static_cast<float>(mesh.positions[i].x);
         v[1] = static_cast<float>(mesh.positions[i].y);
         v[2] = static_cast<float>(mesh.positions[i].z);
         v[3] = static_cast<float>(normal.x);
         v[4] = static_cast<float>(normal.y);
         v[5] = static_cast<float>(normal.z);
+        v[6] = mesh.lip_border_mm.empty() ? 0.0f : mesh.lip_border_mm[i];
+        // the border colours skin and lip vertices; the others keep their region's colour
+        const Region r = mesh.regions.empty() ? Region::Skin : mesh.regions[i];
+        v[7] = !mesh.lip_border_mm.empty() && (r == Region::Skin || r == Region::Lip) ? 1.0f : 0.0f;
     }
     gl.BindBuffer(GL_ARRAY_BUFFER, vertex_vbo);
     // Full re-specification lets the driver hand us fresh storage instead of waiting on the GPU.

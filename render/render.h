@@ -41,6 +41,11 @@ struct RenderMesh {
     std::vector<glm::dvec3> positions;          //!< #V
     std::vector<std::array<int, 3>> triangles;  //!< #F, counter-clockwise seen from outside
     std::vector<Region> regions;                //!< #V, or empty for all skin
+    //! #V, or empty: where given, Skin and Lip vertices are coloured by this signed distance to
+    //! the lip border (mm, > 0 on the lip), interpolated over each triangle, so the border follows
+    //! the curve rather than the triangle edges. Other regions keep their colour; give them a
+    //! value on the side they meet (> 0 for the mouth interior, < 0 for the eyes and parts).
+    std::vector<float> lip_border_mm;
 };
 
 //! A coloured 3-D segment drawn over the shaded mesh (not depth-tested against it, so muscles

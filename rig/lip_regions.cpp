@@ -99,6 +99,48 @@ glm::dvec2 in_plane(const Frame& fr, const glm::dvec3& p) {
 
 }  // namespace
 
+double distance_to_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0, j = loop.size() - 1; i < loop.size(); j = i++) {
+        const glm::dvec2 a = loop[j], ab = loop[i] - a;
+        const double len2 = glm::dot(ab, ab);
+        const double t = len2 > 0 ? std::clamp(glm::dot(p - a, ab) / len2, 0.0, 1.0) : 0.0;
+        best = std::min(best, glm::length(p - (a + t * ab)));
+    }
+    return best;
+}
+
+bool inside_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop) { return inside_polygon(p, loop); }
+
+std::vector<glm::dvec2> vermilion_border(const Mesh& mesh, const Landmarks& lm, const Frame& frame) {
+    std::vector<glm::dvec2> k;
+    for (int p = 48; p <= 59; ++p) {
+        if (!lm.has(p)) throw InvalidInput("vermilion border: landmark " + std::to_string(p) + " is absent");
+        k.push_back(in_plane(frame, mesh.positions[static_cast<std::size_t>(lm[p])]));
+    }
+    // Centripetal Catmull-Rom (alpha = 1/2; Yuksel, Schaefer & Keyser 2011): no cusps or
+    // self-intersections between the landmarks.
+    std::vector<glm::dvec2> out;
+    const std::size_t n = k.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec2 p0 = k[(i + n - 1) % n], p1 = k[i], p2 = k[(i + 1) % n], p3 = k[(i + 2) % n];
+        auto knot = [](double t, const glm::dvec2& a, const glm::dvec2& b) {
+            return t + std::max(std::sqrt(glm::length(b - a)), 1e-9);
+        };
+        const double t0 = 0, t1 = knot(t0, p0, p1), t2 = knot(t1, p1, p2), t3 = knot(t2, p2, p3);
+        for (int j = 0; j < kVermilionSamplesPerSpan; ++j) {
+            const double t = t1 + (t2 - t1) * j / kVermilionSamplesPerSpan;
+            const glm::dvec2 a1 = (t1 - t) / (t1 - t0) * p0 + (t - t0) / (t1 - t0) * p1;
+            const glm::dvec2 a2 = (t2 - t) / (t2 - t1) * p1 + (t - t1) / (t2 - t1) * p2;
+            const glm::dvec2 a3 = (t3 - t) / (t3 - t2) * p2 + (t - t2) / (t3 - t2) * p3;
+            const glm::dvec2 b1 = (t2 - t) / (t2 - t0) * a1 + (t - t0) / (t2 - t0) * a2;
+            const glm::dvec2 b2 = (t3 - t) / (t3 - t1) * a2 + (t - t1) / (t3 - t1) * a3;
+            out.push_back((t2 - t) / (t2 - t1) * b1 + (t - t1) / (t2 - t1) * b2);
+        }
+    }
+    return out;
+}
+
 LipLine find_lip_line(const Mesh& mesh,
                       const Landmarks& lm,
                       const Frame& frame,
@@ -395,21 +437,10 @@ VertexLabels label_vertices(const Mesh& mesh,
         return poly;
     };
     const auto eye_r = polygon(36, 41), eye_l = polygon(42, 47);
-    // The vermilion border: the edge path through the outer-lip landmarks 48..59, denser than
-    // the twelve landmarks themselves, so a coarse mesh gets its whole lip coloured.
-    std::vector<int> border;
-    for (int p = 48; p <= 59; ++p) {
-        const int a = lm[p], b = lm[p == 59 ? 48 : p + 1];
-        auto seg = shortest_path(mesh, adj, a, b);
-        if (seg.empty()) {
-            border.clear();
-            break;
-        }
-        border.insert(border.end(), seg.begin(), seg.end() - 1);
-    }
-    std::vector<glm::dvec2> outer_lip;
-    for (int v : border) outer_lip.push_back(in_plane(frame, mesh.positions[static_cast<std::size_t>(v)]));
-    if (outer_lip.size() < 12) outer_lip = polygon(48, 59);
+    // The vermilion border: a closed centripetal Catmull-Rom curve through the outer-lip landmarks
+    // 48..59 in the face plane (vermilion_border), not the mesh's edge path between them, whose
+    // zigzag coloured spikes of skin on a dense mesh.
+    const std::vector<glm::dvec2> outer_lip = lm.has(48) ? vermilion_border(mesh, lm, frame) : std::vector<glm::dvec2>{};
     const glm::dvec3 lip_front = mesh.positions[static_cast<std::size_t>(lm[lm68::kInnerTop])];
     const glm::dvec3 eye_front = 0.5 * (mesh.positions[static_cast<std::size_t>(lm[36])] +
                                         mesh.positions[static_cast<std::size_t>(lm[45])]);
@@ -434,11 +465,14 @@ VertexLabels label_vertices(const Mesh& mesh,
             L.excluded[v] = 1;
             continue;
         }
-        const bool front_of_lips = glm::dot(mesh.positions[v] - lip_front, frame.z) > -0.12 * s;
-        if (front_of_lips && outer_lip.size() >= 12 && inside_polygon(p, outer_lip)) L.region[v] = 1;
+        // the lips wrap back at the corners (MakeHuman: to 0.16 s behind P62)
+        const bool front_of_lips = glm::dot(mesh.positions[v] - lip_front, frame.z) > -0.2 * s;
+        if (front_of_lips && outer_lip.size() >= 12 &&
+            (inside_polygon(p, outer_lip) || distance_to_loop(p, outer_lip) < kLipBorderToleranceFraction * s))
+            L.region[v] = 1;
     }
-    for (int v : border)
-        if (L.region[static_cast<std::size_t>(v)] == 0) L.region[static_cast<std::size_t>(v)] = 1;
+    for (int p = 48; p <= 59; ++p)
+        if (lm.has(p) && !interior[static_cast<std::size_t>(lm[p])]) L.region[static_cast<std::size_t>(lm[p])] = 1;
     for (std::size_t v = 0; v < n; ++v)
         if (arc[v] || static_cast<int>(v) == corner_a || static_cast<int>(v) == corner_b) L.region[v] = 1;
     return L;

@@ -31,6 +31,20 @@ LipLine find_lip_line(const Mesh& mesh,
 //! (lower arc on the copies), `lm` (65-67 on the copies) and returns the cut records.
 std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm, const Frame& frame);
 
+//! The lip region's border: lip vertices lie inside it in the face plane, or within this fraction
+//! of the face scale outside it (the landmarks themselves are on it).
+inline constexpr double kLipBorderToleranceFraction = 0.005;
+inline constexpr int kVermilionSamplesPerSpan = 12;
+
+//! The vermilion border in the face plane (frame x, y): a closed centripetal Catmull-Rom curve
+//! through the outer-lip landmarks 48..59, kVermilionSamplesPerSpan points per span.
+//! \throw oris::InvalidInput when one of 48..59 is absent.
+std::vector<glm::dvec2> vermilion_border(const Mesh& mesh, const Landmarks& lm, const Frame& frame);
+
+//! The distance from `p` to the closed polygon `loop`, and whether `p` is inside it (even-odd).
+double distance_to_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop);
+bool inside_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop);
+
 //! Per-vertex labels: lower-lip weight (geodesic side of the lip line, ramped within
 //! `corner_radius_mm` of the corners), the mouth interior behind the lip line, the eyes, the lips.
 VertexLabels label_vertices(const Mesh& mesh,

@@ -4,11 +4,13 @@
 //! (`oris library sheet`).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "library/animate.h"
 #include "library/viseme_library.h"
 #include "render/render.h"
+#include "rig/eyelids.h"
 #include "rig/measure.h"
 #include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
@@ -49,6 +51,7 @@ std::string viseme_example(int code);
 //! its example word, or the emotion and its weight; `columns` per row (emotions: at most three,
 //! so that the six make two rows).
 //! `parts`, when given, are drawn too (teeth, gums, tongue in each viseme's tongue posture, eyes).
+//! Each emotion has its eyelid and cheek channels (library/eyes.h); visemes those of `mood`.
 LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            const rig::RiggedFace& face,
                            SheetContent content,
@@ -57,13 +60,21 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
                            int columns,
                            const rig::MouthParts* parts = nullptr);
 
-//! `face` posed with `a`, its mouth parts (if any) with `a` and `tongue`, rendered front on.
+//! `face` posed with `a` and its eyelid and cheek channels `eyes` (rig/eyelids.h), its mouth
+//! parts (if any) with `a` and `tongue`, rendered front on.
 render::Image face_picture(render::Renderer& renderer,
                            const rig::RiggedFace& face,
                            const rig::Deformer& deformer,
                            const Activations& a,
                            const rig::MouthParts* parts,
                            const rig::TongueActivations& tongue = {},
-                           render::View view = render::View::Front);
+                           render::View view = render::View::Front,
+                           const rig::EyeActivations& eyes = {});
+
+//! The bundled teeth, gums, tongue and eyes (rig::bundled_parts_asset under `samples`) placed on
+//! `face`; none (and `why` says so, if given) when the asset is missing or cannot be placed.
+std::optional<rig::MouthParts> bundled_mouth_parts(const rig::RiggedFace& face,
+                                                   const std::filesystem::path& samples,
+                                                   std::string* why = nullptr);
 
 }  // namespace oris::produce

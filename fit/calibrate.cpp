@@ -3,6 +3,7 @@
 #include "fit/calibrate.h"
 
 #include "fit/detail/landmark_model.h"
+#include "fit/detail/problem.h"
 
 #include <ceres/ceres.h>
 
@@ -56,15 +57,6 @@ struct PriorCost {
     bool operator()(const T* th, T* r) const {
         for (int i = 0; i < kThetaCount; ++i)
             r[i] = T(weight[static_cast<std::size_t>(i)]) * (th[i] - T(centre[static_cast<std::size_t>(i)]));
-        return true;
-    }
-};
-
-struct RegulariserCost {
-    double weight;
-    template <class T>
-    bool operator()(const T* c, T* r) const {
-        for (int i = 0; i < kActuatorCount; ++i) r[i] = T(weight) * c[i];
         return true;
     }
 };
@@ -159,8 +151,8 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
                 problem.SetParameterBlockConstant(ce.data());
             } else {
                 problem.AddResidualBlock(
-                    new ceres::AutoDiffCostFunction<RegulariserCost, kActuatorCount, kActuatorCount>(
-                        new RegulariserCost{options.regulariser}),
+                    new ceres::AutoDiffCostFunction<detail::RegulariserCost, kActuatorCount, kActuatorCount>(
+                        new detail::RegulariserCost{options.regulariser}),
                     nullptr, ce.data());
                 std::vector<int> fixed;
                 for (int i = 0; i < kActuatorCount; ++i)
@@ -201,13 +193,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
         problem.SetParameterLowerBound(th.data(), kNarrowing, 0.0);
         problem.SetParameterUpperBound(th.data(), kNarrowing, 0.15 * rig.face_scale_mm);
 
-        ceres::Solver::Options so;
-        so.linear_solver_type = ceres::DENSE_QR;
-        so.max_num_iterations = options.max_iterations;
-        so.function_tolerance = 1e-12;
-        so.gradient_tolerance = 1e-12;
-        so.parameter_tolerance = 1e-12;
-        so.logging_type = ceres::SILENT;
+        const ceres::Solver::Options so = detail::tight_solver_options(options.max_iterations);
         ceres::Solve(so, &problem, &summary);
     };
     CalibrationResult out;

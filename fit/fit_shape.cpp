@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "fit/detail/landmark_model.h"
+#include "fit/detail/problem.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
@@ -109,15 +110,6 @@ struct DimensionCost {
         }
         const T open = lip(LipDim::Openness, c);
         r[n] = open < T(0) ? T(interpenetration) * open : T(0);
-        return true;
-    }
-};
-
-struct RegulariserCost {
-    double weight;
-    template <class T>
-    bool operator()(const T* c, T* r) const {
-        for (int i = 0; i < kActuatorCount; ++i) r[i] = T(weight) * c[i];
         return true;
     }
 };
@@ -250,21 +242,15 @@ ShapeFitReport fit_shape(const rig::Deformer& deformer,
             new ceres::AutoDiffCostFunction<DimensionCost, ceres::DYNAMIC, kActuatorCount>(new DimensionCost(*view),
                                                                                            residuals),
             nullptr, c.data());
-        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RegulariserCost, kActuatorCount, kActuatorCount>(
-                                     new RegulariserCost{options.regulariser}),
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<detail::RegulariserCost, kActuatorCount, kActuatorCount>(
+                                     new detail::RegulariserCost{options.regulariser}),
                                  nullptr, c.data());
         for (int i = 0; i < kActuatorCount; ++i) {
             const auto r = rig.clamp(i);
             problem.SetParameterLowerBound(c.data(), i, r[0]);
             problem.SetParameterUpperBound(c.data(), i, r[1]);
         }
-        ceres::Solver::Options so;
-        so.linear_solver_type = ceres::DENSE_QR;
-        so.max_num_iterations = options.max_iterations;
-        so.function_tolerance = 1e-12;
-        so.gradient_tolerance = 1e-12;
-        so.parameter_tolerance = 1e-12;
-        so.logging_type = ceres::SILENT;
+        const ceres::Solver::Options so = detail::tight_solver_options(options.max_iterations);
         ceres::Solver::Summary summary;
         ceres::Solve(so, &problem, &summary);
         const bool finite = std::all_of(c.begin(), c.end(), [](double v) { return std::isfinite(v); });

@@ -94,6 +94,16 @@ struct LandmarkModel {
     }
 };
 
+//! Every one of the 26 contractions pulled toward 0 with `weight` per unit (a Ceres cost).
+struct RegulariserCost {
+    double weight;
+    template <class T>
+    bool operator()(const T* c, T* r) const {
+        for (int i = 0; i < kActuatorCount; ++i) r[i] = T(weight) * c[i];
+        return true;
+    }
+};
+
 //! The landmark model of a deformer's rig; landmarks on the mouth (48-67) weigh `mouth_weight`
 //! per mm, the others `other_weight`.
 LandmarkModel build_landmark_model(const rig::Deformer& d, double mouth_weight, double other_weight);

@@ -21,6 +21,18 @@ bool add_pose_terms(ceres::Problem& problem,
 //! Solver options for small dense problems (one pose).
 ceres::Solver::Options pose_solver_options(const FitOptions& options);
 
+//! Solver options run to tight tolerances (1e-12), silent, dense QR: calibration, fit_shape.
+inline ceres::Solver::Options tight_solver_options(int max_iterations) {
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    so.max_num_iterations = max_iterations;
+    so.function_tolerance = 1e-12;
+    so.gradient_tolerance = 1e-12;
+    so.parameter_tolerance = 1e-12;
+    so.logging_type = ceres::SILENT;
+    return so;
+}
+
 //! A neighbouring frame's contractions the pose is pulled toward: weight * (c - c_anchor).
 struct Anchor {
     const double* c;

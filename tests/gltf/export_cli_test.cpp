@@ -214,11 +214,16 @@ TEST(ExportCliTest, RhubarbCuesReadBackWithTheSameTimes) {
     }
 }
 
+// `oris animate` of hello.lab on MakeHuman writing --curves `csv` in `format` (and more options).
+Run animate_curves(const std::string& format, const fs::path& csv) {
+    return oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
+                "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
+                " --curves-format " + format);
+}
+
 TEST(ExportCliTest, OculusCurvesSumToOne) {
     const fs::path csv = work() / "oculus.csv";
-    const auto r = oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
-                        "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
-                        " --curves-format oculus --json");
+    const auto r = animate_curves("oculus --json", csv);
     ASSERT_EQ(r.code, 0) << r.err;
     const std::size_t frames = nlohmann::json::parse(r.out)["frames"];
     std::ifstream in(csv);
@@ -246,9 +251,7 @@ TEST(ExportCliTest, OculusCurvesSumToOne) {
 
 TEST(ExportCliTest, ArkitCurvesAreLiveLinkFaceColumnsOfWeights) {
     const fs::path csv = work() / "arkit.csv";
-    const auto r = oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
-                        "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
-                        " --curves-format arkit --json");
+    const auto r = animate_curves("arkit --json", csv);
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
     const std::size_t frames = j["frames"];
@@ -293,9 +296,7 @@ TEST(ExportCliTest, ArkitCurvesAreLiveLinkFaceColumnsOfWeights) {
     EXPECT_EQ(rows, frames);
     EXPECT_GT(jaw, 0.05);  // "hello" opens the jaw
     // the first row is frame 0 at 00:00:00:00.000
-    const auto t = oris("animate --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
-                        "/makehuman/starter_library.json --transcript " + kTranscripts + "hello.lab --curves " + q(csv) +
-                        " --curves-format arkit");
+    const auto t = animate_curves("arkit", csv);
     EXPECT_NE(t.out.find("written as 0 columns"), std::string::npos) << t.out;
 }
 

@@ -64,6 +64,25 @@ gltf::GlbRequest all_targets(const Face& f, bool muscles) {
     return r;
 }
 
+// The largest |rest + target delta - posed entry| over every target, vertex and coordinate (mm).
+double worst_target_error(const tinygltf::Model& model, const Face& f, const gltf::GlbRequest& request) {
+    const auto& prim = model.meshes[0].primitives.at(0);
+    const auto rest = test::read_floats(model, prim.attributes.at("POSITION"));
+    const rig::Deformer deformer(f.face.rig, f.face.mesh);
+    const std::size_t n = f.face.mesh.positions.size();
+    double worst = 0;
+    for (std::size_t t = 0; t < request.targets.size(); ++t) {
+        const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
+        const auto posed = deformer.pose(request.targets[t].contractions);
+        for (std::size_t v = 0; v < n; ++v)
+            for (int k = 0; k < 3; ++k) {
+                const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
+                worst = std::max(worst, std::abs(mm - posed[v][k]));
+            }
+    }
+    return worst;
+}
+
 TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
     for (const auto& f : faces()) {
         SCOPED_TRACE(f.name);
@@ -100,17 +119,7 @@ TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
             EXPECT_EQ(p.targets.size(), names.size());
         }
         EXPECT_GE(model.meshes[0].primitives.size(), 2u);  // skin and lip at least
-        const rig::Deformer deformer(f.face.rig, f.face.mesh);
-        double worst = 0;
-        for (std::size_t t = 0; t < names.size(); ++t) {
-            const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
-            const auto posed = deformer.pose(request.targets[t].contractions);
-            for (std::size_t v = 0; v < n; ++v)
-                for (int k = 0; k < 3; ++k) {
-                    const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
-                    worst = std::max(worst, std::abs(mm - posed[v][k]));
-                }
-        }
+        const double worst = worst_target_error(model, f, request);
         EXPECT_LT(worst, kRoundTripTolMm);
         RecordProperty(f.name + "_worst_mm", std::to_string(worst));
     }
@@ -131,22 +140,11 @@ TEST(GlbTest, ArkitTargetsAtWeightOneAreTheirFittedPoses) {
         const auto model = test::load_glb(out.string());
         const auto names = test::target_names(model);
         ASSERT_EQ(names.size(), request.targets.size());
-        const auto& prim = model.meshes[0].primitives.at(0);
-        const auto rest = test::read_floats(model, prim.attributes.at("POSITION"));
-        const rig::Deformer deformer(f.face.rig, f.face.mesh);
-        const std::size_t n = f.face.mesh.positions.size();
-        double worst = 0;
         for (std::size_t t = 0; t < names.size(); ++t) {
             EXPECT_EQ(names[t], request.targets[t].name);
             EXPECT_GE(library::arkit_index(names[t]), 0);
-            const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
-            const auto posed = deformer.pose(request.targets[t].contractions);
-            for (std::size_t v = 0; v < n; ++v)
-                for (int k = 0; k < 3; ++k) {
-                    const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
-                    worst = std::max(worst, std::abs(mm - posed[v][k]));
-                }
         }
+        const double worst = worst_target_error(model, f, request);
         EXPECT_LT(worst, kRoundTripTolMm);
         RecordProperty(f.name + "_arkit_worst_mm", std::to_string(worst));
         std::printf("%s: %zu ARKit targets, worst vertex coordinate %.6f mm from the posed mesh\n", f.name.c_str(),

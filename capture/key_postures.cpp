@@ -54,12 +54,19 @@ KeyRule key_rule(const std::string& p) {
 
 std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<speech::TimedLabel>& phones) {
     std::vector<KeyPosture> out;
-    for (const auto& seg : phones) {
+    for (std::size_t i = 0; i < phones.size(); ++i) {
+        const auto& seg = phones[i];
         if (seg.label == "sil") continue;
         KeyPosture k{seg, std::nullopt};
+        const KeyRule rule = key_rule(seg.label);
+        // A closure after a pause is made before its sound starts (the closure is silent, so an
+        // aligner puts the segment's start at the release): look back into the pause for it.
+        double from = seg.start_s;
+        if (rule == KeyRule::MinOpenness && (i == 0 || phones[i - 1].label == "sil"))
+            from = std::max(i == 0 ? 0.0 : phones[i - 1].start_s, seg.start_s - kSilentClosureLeadS);
         std::vector<int> inside;
         for (const auto& f : track.frames)
-            if (f.valid && f.time_s >= seg.start_s && f.time_s < seg.end_s) inside.push_back(f.index);
+            if (f.valid && f.time_s >= from && f.time_s < seg.end_s) inside.push_back(f.index);
         if (inside.empty()) {  // shorter than a frame: the valid frame nearest its middle
             const double mid = 0.5 * (seg.start_s + seg.end_s);
             const double frame_s = track.fps > 0 ? 1.0 / track.fps : 0.04;
@@ -74,7 +81,7 @@ std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<sp
                     return smallest ? va < vb : va > vb;
                 });
             };
-            switch (key_rule(seg.label)) {
+            switch (rule) {
                 case KeyRule::MinOpenness: k.frame = by(LipDim::Openness, true); break;
                 case KeyRule::MaxOpenness: k.frame = by(LipDim::Openness, false); break;
                 case KeyRule::MinWidth: k.frame = by(LipDim::Width, true); break;

@@ -39,9 +39,18 @@ struct KeyPosture {
     std::optional<int> frame;  //!< index into the track's frames; empty when no valid frame lies in it
 };
 
+//! How far back into a preceding pause the key of a closure (MinOpenness: p b m f v) is looked
+//! for. The closure of a stop after a pause is silent, so an aligner (and a word alignment such
+//! as GRID's, cut into phones evenly) starts the segment at the release, when the lips are
+//! already parting; the closure itself lies up to ~100 ms before it (on GRID's s1 clips the
+//! tracked closure of utterance-initial "bin" is 2-3 frames before the word's start).
+inline constexpr double kSilentClosureLeadS = 0.12;
+
 //! One key frame per non-silence segment: among the valid frames whose time lies in
 //! [start, end) (or the valid frame nearest the segment's middle when the segment is shorter
-//! than a frame), the one the segment's rule picks.
+//! than a frame), the one the segment's rule picks. A closure segment that follows a pause ("sil")
+//! or starts the transcript is searched from kSilentClosureLeadS before its start (not before the
+//! pause's start).
 std::vector<KeyPosture> key_postures(const LipTrack& track, const std::vector<speech::TimedLabel>& phones);
 
 struct PhoneTarget {

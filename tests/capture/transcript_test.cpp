@@ -130,6 +130,23 @@ TEST(KeyPostures, PicksTheExtremeOfEachSegment) {
     EXPECT_EQ(keys[3].frame, 9) << "short segment: the valid frame nearest its middle";
 }
 
+TEST(KeyPostures, FindsTheSilentClosureBeforeAStopAfterAPause) {
+    const auto track = synthetic_track();  // the closure (0 mm) at frame 3, t = 0.3 s
+    // /p/ aligned at its release (0.35 s): after a pause its key is looked for up to
+    // kSilentClosureLeadS earlier, in the pause; after a vowel it is not.
+    const auto after_pause = key_postures(track, {{0.0, 0.35, "sil"}, {0.35, 0.55, "p"}});
+    ASSERT_EQ(after_pause.size(), 1u);
+    EXPECT_EQ(after_pause[0].frame, 3);
+    const auto after_vowel = key_postures(track, {{0.0, 0.35, "aa"}, {0.35, 0.55, "p"}});
+    ASSERT_EQ(after_vowel.size(), 2u);
+    EXPECT_EQ(after_vowel[1].frame, 4);
+    // Only closures look back: a rounded vowel after the pause keeps its own frames (the least
+    // width of frames 4 and 5; frame 3, as narrow, is in the pause).
+    const auto vowel = key_postures(track, {{0.0, 0.35, "sil"}, {0.35, 0.55, "uw"}});
+    ASSERT_EQ(vowel.size(), 1u);
+    EXPECT_EQ(vowel[0].frame, 4);
+}
+
 TEST(KeyPostures, PoolsPerPhoneAndWritesTargets) {
     const auto track = synthetic_track();
     const std::vector<TimedLabel> phones = {{0.05, 0.25, "p"}, {0.25, 0.45, "p"}, {0.45, 0.65, "aa"}};

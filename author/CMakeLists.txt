@@ -6,6 +6,7 @@ oris_add_module(author
     build.cpp
     corpus_build.cpp
     eval_corpus.cpp
+    mouth_appearance.cpp
     refit.cpp
     validate.cpp
     report_html.cpp

@@ -6,9 +6,14 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <numeric>
 
+#include "author/mouth_appearance.h"
+#include "capture/mouth_crops.h"
 #include "library/animate.h"
+#include "media/face_image.h"
+#include "render/render.h"
 #include "library/starter.h"
 #include "rig/deform.h"
 #include "rig/measure.h"
@@ -177,13 +182,125 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
     return out;
 }
 
+namespace {
+
+constexpr int kClasses = 8;
+constexpr std::array<LipDim, 3> kLipFeatures{LipDim::Width, LipDim::Openness, LipDim::OuterHeight};
+// The stimulus of docs/model.md 12.2: 300 ms of silence, the viseme for 200 ms, 300 ms of silence.
+constexpr double kSilenceS = 0.3, kVisemeS = 0.2;
+
+std::string observation_key(const std::string& clip, int frame) { return clip + "@" + std::to_string(frame); }
+
+// Frames whose median appearance is a clip's closed neutral mouth: its least open valid frames.
+constexpr int kNeutralLookFrames = 5;
+
+// The appearance of every real key posture the pool holds, by "clip@frame", from the clips'
+// videos, as the change from the clip's closed neutral mouth (the median of its
+// kNeutralLookFrames least open frames), as the rig's stimuli are from its rest.
+std::map<std::string, MouthAppearance> real_appearance(const CorpusBuild& corpus, int size) {
+    std::map<std::string, std::vector<int>> wanted;
+    for (const auto& t : corpus.pooled.targets)
+        for (const auto& o : t.observations) wanted[o.clip].push_back(o.frame);
+    std::map<std::string, MouthAppearance> out;
+    for (const auto& c : corpus.clips) {
+        if (!c.track) continue;
+        const auto w = wanted.find(c.record.clip);
+        if (w == wanted.end()) continue;
+        std::vector<int> closed;
+        for (const auto& f : c.track->frames)
+            if (f.valid && f.mm[LipDim::Openness]) closed.push_back(f.index);
+        std::sort(closed.begin(), closed.end(), [&](int a, int b) {
+            const auto& fr = c.track->frames;
+            return std::pair(*fr[static_cast<std::size_t>(a)].mm[LipDim::Openness], a) <
+                   std::pair(*fr[static_cast<std::size_t>(b)].mm[LipDim::Openness], b);
+        });
+        closed.resize(std::min<std::size_t>(closed.size(), kNeutralLookFrames));
+        std::vector<int> frames = w->second;
+        frames.insert(frames.end(), closed.begin(), closed.end());
+        const auto crops = capture::mouth_crops(c.spec.video, *c.track, frames, size);
+        auto look = [&](int frame) {
+            const auto& crop = crops.at(frame);
+            return mouth_appearance(crop.width, crop.height, crop.rgb, crop.mouth_px, crop.face_scale_px);
+        };
+        std::vector<double> cavity, teeth;
+        for (int f : closed)
+            if (crops.count(f)) {
+                cavity.push_back(look(f).cavity);
+                teeth.push_back(look(f).teeth);
+            }
+        if (cavity.empty()) continue;
+        const MouthAppearance neutral{fit::median(cavity), fit::median(teeth)};
+        for (int f : w->second)
+            if (crops.count(f)) {
+                const auto a = look(f);
+                out[observation_key(c.record.clip, f)] = {a.cavity - neutral.cavity, a.teeth - neutral.teeth};
+            }
+    }
+    return out;
+}
+
+double distance2(const std::vector<double>& x, const std::vector<double>& c, const std::vector<double>& spread) {
+    double d = 0;
+    for (std::size_t f = 0; f < x.size(); ++f) {
+        const double z = (x[f] - c[f]) / spread[f];
+        d += z * z;
+    }
+    return d;
+}
+
+struct Observer {
+    std::vector<std::optional<std::vector<double>>> centroid;  // per class
+    std::vector<double> spread;                                  // per feature
+
+    // Centroids (per-feature medians) and the pooled within-class spread of `real` (class,
+    // features), leaving out sample `skip`.
+    Observer(const std::vector<std::pair<int, std::vector<double>>>& real, std::size_t features,
+             std::size_t skip = static_cast<std::size_t>(-1))
+        : centroid(kClasses), spread(features, 1.0) {
+        std::vector<std::vector<double>> deviations(features);
+        for (int k = 0; k < kClasses; ++k) {
+            std::vector<std::vector<double>> v(features);
+            for (std::size_t i = 0; i < real.size(); ++i)
+                if (i != skip && real[i].first == k)
+                    for (std::size_t f = 0; f < features; ++f) v[f].push_back(real[i].second[f]);
+            if (v.empty() || v[0].empty()) continue;
+            std::vector<double> c(features);
+            for (std::size_t f = 0; f < features; ++f) {
+                c[f] = fit::median(v[f]);
+                for (double x : v[f]) deviations[f].push_back(std::abs(x - c[f]));
+            }
+            centroid[static_cast<std::size_t>(k)] = std::move(c);
+        }
+        for (std::size_t f = 0; f < features; ++f)
+            if (!deviations[f].empty()) spread[f] = std::max(fit::kMadToSigma * fit::median(deviations[f]), 1e-4);
+    }
+
+    int answer(const std::vector<double>& x) const {
+        int best = -1;
+        double best_d = 0;
+        for (int j = 0; j < kClasses; ++j) {
+            const auto& c = centroid[static_cast<std::size_t>(j)];
+            if (!c) continue;
+            const double d = distance2(x, *c, spread);
+            if (best < 0 || d < best_d) {
+                best = j;
+                best_d = d;
+            }
+        }
+        return best;
+    }
+};
+
+}  // namespace
+
 IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                        const library::VisemeLibrary& lib,
-                                       const fit::VisemeTargets& pooled) {
-    constexpr std::array<LipDim, 3> kFeatures{LipDim::Width, LipDim::Openness, LipDim::OuterHeight};
-    constexpr int kClasses = 8;
-    constexpr double kSilenceS = 0.4, kVisemeS = 0.2;  // the stimulus: 0.4 s, the viseme 0.2 s, 0.4 s
+                                       const CorpusBuild& corpus,
+                                       const IdentifyOptions& options) {
     IdentifyReport out;
+    for (LipDim d : kLipFeatures) out.features.emplace_back(kLipDimNames[static_cast<std::size_t>(d)]);
+    if (options.appearance) out.features.emplace_back("cavity");
+    const std::size_t nf = out.features.size();
     std::array<std::vector<int>, kClasses> codes;
     for (int c = 1; c < library::kVisemeCount; ++c)
         if (const auto k = speech::perceptual_class(c)) codes[static_cast<std::size_t>(*k - 'a')].push_back(c);
@@ -195,39 +312,76 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
         }
         out.classes.push_back(name);
     }
-    // Real centroids: the median of each class's key postures, and the within-class spread.
-    const auto set = speech::parse_phone_set(pooled.phone_set);
-    std::array<std::array<std::vector<double>, 3>, kClasses> real;
-    for (const auto& t : pooled.targets) {
+    // The real key postures of the eight classes, as feature vectors.
+    const auto looks = options.appearance ? real_appearance(corpus, options.crop_size)
+                                          : std::map<std::string, MouthAppearance>{};
+    const auto set = speech::parse_phone_set(corpus.pooled.phone_set);
+    std::vector<std::pair<int, std::vector<double>>> real;
+    for (const auto& t : corpus.pooled.targets) {
         const auto code = speech::map_phone(t.label, set);
         if (!code) continue;
         const auto k = speech::perceptual_class(*code);
         if (!k) continue;
-        for (const auto& o : t.observations)
-            if (std::all_of(kFeatures.begin(), kFeatures.end(), [&](LipDim d) { return o.normalised[d].has_value(); }))
-                for (std::size_t f = 0; f < kFeatures.size(); ++f)
-                    real[static_cast<std::size_t>(*k - 'a')][f].push_back(*o.normalised[kFeatures[f]]);
-    }
-    std::array<std::optional<std::array<double, 3>>, kClasses> centroid;
-    std::array<std::vector<double>, 3> deviations;
-    for (int k = 0; k < kClasses; ++k) {
-        const auto& r = real[static_cast<std::size_t>(k)];
-        out.real_samples.push_back(static_cast<int>(r[0].size()));
-        if (r[0].empty()) continue;
-        std::array<double, 3> c{};
-        for (std::size_t f = 0; f < 3; ++f) {
-            c[f] = fit::median(r[f]);
-            for (double v : r[f]) deviations[f].push_back(std::abs(v - c[f]));
+        for (const auto& o : t.observations) {
+            if (!std::all_of(kLipFeatures.begin(), kLipFeatures.end(), [&](LipDim d) { return o.normalised[d].has_value(); }))
+                continue;
+            std::vector<double> x;
+            for (LipDim d : kLipFeatures) x.push_back(*o.normalised[d]);
+            if (options.appearance) {
+                const auto a = looks.find(observation_key(o.clip, o.frame));
+                if (a == looks.end()) continue;
+                x.push_back(a->second.cavity);
+            }
+            real.emplace_back(*k - 'a', std::move(x));
         }
-        centroid[static_cast<std::size_t>(k)] = c;
     }
-    std::array<double, 3> spread{};
-    for (std::size_t f = 0; f < 3; ++f)
-        spread[f] = deviations[f].empty() ? 1.0 : std::max(fit::kMadToSigma * fit::median(deviations[f]), 1e-3);
-    // The stimuli, animated and measured at each viseme's key.
+    const Observer observer(real, nf);
+    out.spread = observer.spread;
+    for (int k = 0; k < kClasses; ++k) {
+        out.real_samples.push_back(static_cast<int>(std::count_if(real.begin(), real.end(), [&](const auto& r) { return r.first == k; })));
+        out.centroids.push_back(observer.centroid[static_cast<std::size_t>(k)].value_or(std::vector<double>{}));
+    }
+    // How well the observer reads the real talker: each key posture against the others' centroids.
+    {
+        std::vector<int> hits(kClasses, 0), n(kClasses, 0);
+        for (std::size_t i = 0; i < real.size(); ++i) {
+            const int k = real[i].first;
+            if (out.real_samples[static_cast<std::size_t>(k)] < 2) continue;
+            ++n[static_cast<std::size_t>(k)];
+            if (Observer(real, nf, i).answer(real[i].second) == k) ++hits[static_cast<std::size_t>(k)];
+        }
+        int classes = 0;
+        for (int k = 0; k < kClasses; ++k) {
+            if (n[static_cast<std::size_t>(k)] == 0) {
+                out.real_correct.emplace_back();
+                continue;
+            }
+            const double r = static_cast<double>(hits[static_cast<std::size_t>(k)]) / n[static_cast<std::size_t>(k)];
+            out.real_correct.emplace_back(r);
+            out.real_mean_correct += r;
+            ++classes;
+        }
+        if (classes) out.real_mean_correct /= classes;
+    }
+    // The stimuli, animated and measured at each viseme's key (its target: interpolation passes
+    // through the keys), the appearance from a render framed like the video's mouth crops.
     const rig::Deformer deformer(face.rig, face.mesh);
     std::vector<glm::dvec3> rest, posed;
     deformer.pose(Activations{}, rest);
+    std::optional<render::Renderer> renderer;
+    auto look = [&](const Activations& a) {
+        std::optional<media::ExtraParts> extra;
+        if (options.parts)
+            extra = media::extra_parts(*options.parts, rig::pose_mouth_parts(*options.parts, deformer, a, {}));
+        const auto pic = media::render_mouth(*renderer, face, posed, extra ? &*extra : nullptr);
+        return mouth_appearance(pic.image.width, pic.image.height, pic.image.rgb, pic.mouth_px, pic.face_scale_px);
+    };
+    MouthAppearance rest_look;
+    if (options.appearance) {
+        renderer.emplace(options.crop_size, options.crop_size, render::kStillSamples);
+        posed = rest;
+        rest_look = look(Activations{});
+    }
     library::AnimateOptions o;
     o.fps = 25;
     o.limits = library::rig_limits(face.rig);
@@ -235,29 +389,19 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
     out.stimuli.assign(kClasses, 0);
     for (int k = 0; k < kClasses; ++k)
         for (int code : codes[static_cast<std::size_t>(k)]) {
+            const std::string name(library::kVisemeCodes[static_cast<std::size_t>(code)]);
             speech::PhonemeTimeline t;
             t.phones = {{0.0, kSilenceS, 0, "sil"},
-                        {kSilenceS, kSilenceS + kVisemeS, code, std::string(library::kVisemeCodes[static_cast<std::size_t>(code)])},
+                        {kSilenceS, kSilenceS + kVisemeS, code, name},
                         {kSilenceS + kVisemeS, 2 * kSilenceS + kVisemeS, 0, "sil"}};
             const auto frames = library::animate_at(t, lib, {}, o, {kSilenceS + kVisemeS / 2});
             deformer.pose(frames.front().contractions, posed);
             const auto m = rig::measure_lips_full(face.rig, posed, rest);
-            int best = -1;
-            double best_d = 0;
-            for (int j = 0; j < kClasses; ++j) {
-                const auto& c = centroid[static_cast<std::size_t>(j)];
-                if (!c) continue;
-                double d = 0;
-                for (std::size_t f = 0; f < 3; ++f) {
-                    const double z = (m.normalised[kFeatures[f]].value_or(0.0) - (*c)[f]) / spread[f];
-                    d += z * z;
-                }
-                if (best < 0 || d < best_d) {
-                    best = j;
-                    best_d = d;
-                }
-            }
-            out.answers.push_back({std::string(library::kVisemeCodes[static_cast<std::size_t>(code)]), k, best});
+            std::vector<double> x;
+            for (LipDim d : kLipFeatures) x.push_back(m.normalised[d].value_or(0.0));
+            if (renderer) x.push_back(look(frames.front().contractions).cavity - rest_look.cavity);
+            const int best = observer.answer(x);
+            out.answers.push_back({name, k, best, x});
             ++out.stimuli[static_cast<std::size_t>(k)];
             if (best >= 0) out.rates[static_cast<std::size_t>(k)][static_cast<std::size_t>(best)] += 1.0;
         }

@@ -11,6 +11,7 @@
 
 #include "author/corpus_build.h"
 #include "library/viseme_library.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 
 namespace oris::author {
@@ -53,31 +54,53 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                                    const std::vector<ClipSpec>& clips,
                                    const ResynthOptions& options);
 
-//! The paper's identification test, automated (`oris eval identify`): for each viseme of the
-//! eight perceptual classes of Table 2 (speech/phone_table.h), a silence-viseme-silence stimulus
-//! is animated with the library on the rig; a machine observer reads its lip dimensions at the
-//! viseme's key (normalised width, openness and outer height) and answers the class whose
-//! centroid, measured on the real clips' key postures, is nearest (each dimension divided by
-//! the real key postures' within-class spread). Geometry only: no appearance feature.
+//! The paper's identification test, automated (`oris eval identify`, docs/model.md 12.2): for
+//! each viseme of the eight perceptual classes of Table 2 (speech/phone_table.h), a
+//! silence-viseme-silence stimulus (300 ms, 200 ms, 300 ms) is animated with the library on the
+//! rig; a machine observer reads it at the viseme's key and answers the class whose centroid,
+//! measured on the real clips' key postures of that class, is nearest. Its features: the lip
+//! dimensions width, openness and outer height (normalised, docs/model.md 0.3) and, with
+//! `appearance`, the mouth's look (author/mouth_appearance.h: the dark cavity's area inside the
+//! outer lip contour, per face scale squared, as the change from the face's closed neutral mouth)
+//! on the video's mouth crops and on a render of the rig framed the same way. Each feature is divided by the real key postures' within-class spread
+//! (1.4826 x MAD, pooled over the classes). The observer is measured on the real key postures
+//! too (leave one out: each classified against the centroids of all the others): how well it
+//! reads the real talker, the ceiling of what the rig can be scored at.
+struct IdentifyOptions {
+    bool appearance = true;                   //!< add the mouth-crop appearance feature (cavity)
+    std::optional<rig::MouthParts> parts;     //!< teeth, gums, tongue drawn in the rig's renders
+    int crop_size = 96;                       //!< pixels of the real and rendered mouth crops
+};
+
 struct IdentifyReport {
     std::vector<std::string> classes;              //!< "p b m", "w", ... (Table 2 order a-h)
+    std::vector<std::string> features;             //!< the observer's features, by name
     std::vector<std::vector<double>> rates;        //!< [presented][response], rows sum to 1
     std::vector<int> stimuli;                      //!< per class
     std::vector<int> real_samples;                 //!< real key postures behind each centroid
+    std::vector<std::vector<double>> centroids;    //!< per class, per feature (empty: no samples)
+    std::vector<double> spread;                    //!< per feature
     std::vector<double> correct;                   //!< per class: rates[i][i]
     double mean_correct = 0;
-    //! Per stimulus: code, presented class index, answered class index.
+    //! The observer on the real key postures, leave one out: per class and mean (classes with
+    //! one sample or none are left out of the mean).
+    std::vector<std::optional<double>> real_correct;
+    double real_mean_correct = 0;
+    //! Per stimulus: code, presented class index, answered class index, its features.
     struct Answer {
         std::string code;
         int presented = 0, answered = -1;
+        std::vector<double> features;
     };
     std::vector<Answer> answers;
 };
 
-//! The test of `lib` on `face` against centroids from `pooled` (real key postures, with their
-//! observations). Classes without real key postures get no centroid (they cannot be answered).
+//! The test of `lib` on `face` against centroids from `corpus` (its pooled real key postures
+//! with their observations; with options.appearance, the clips' videos for the mouth crops).
+//! Classes without real key postures get no centroid (they cannot be answered).
 IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                        const library::VisemeLibrary& lib,
-                                       const fit::VisemeTargets& pooled);
+                                       const CorpusBuild& corpus,
+                                       const IdentifyOptions& options = {});
 
 }  // namespace oris::author

@@ -52,6 +52,10 @@ std::map<int, RgbImage> mouth_crops(const std::filesystem::path& video,
         r.width = size;
         r.height = size;
         r.rgb.assign(rgb.data, rgb.data + static_cast<std::size_t>(size) * static_cast<std::size_t>(size) * 3);
+        const double sx = static_cast<double>(size) / box.width, sy = static_cast<double>(size) / box.height;
+        for (std::size_t k = 0; k < f.mouth_px.size(); ++k)
+            r.mouth_px[k] = {(f.mouth_px[k].x - box.x) * sx, (f.mouth_px[k].y - box.y) * sy};
+        r.face_scale_px = track.face_scale_px * sx;
         out.emplace(i, std::move(r));
     }
     return out;

@@ -2,6 +2,7 @@
 //! \file Mouth crops of chosen frames of a captured clip (the validation report of `oris build`
 //! shows, per viseme, the key frames it was pooled from beside the rig's renders).
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -15,6 +16,9 @@ namespace oris::capture {
 struct RgbImage {
     int width = 0, height = 0;
     std::vector<std::uint8_t> rgb;  //!< width * height * 3
+    //! A mouth crop's mouth points (iBUG 48-67) and the clip's face scale, in the crop's pixels.
+    std::array<glm::dvec2, kMouthPointCount> mouth_px{};
+    double face_scale_px = 0;
 };
 
 //! For each of `frames` (indices of `track`, valid frames), a square crop of the video around

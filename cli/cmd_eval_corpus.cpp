@@ -9,6 +9,7 @@
 #include "library/viseme_library.h"
 #include "media/confusion.h"
 #include "render/render.h"
+#include "rig/mouth_parts.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 
@@ -101,7 +102,14 @@ struct IdentifyOpts {
     std::string rig, manifest, starter, image;
     std::vector<std::string> clips;
     int jobs = 1;
+    bool no_appearance = false;
 };
+
+std::string percent(double v) { return fixed(100 * v, 0); }
+std::string padded(std::string s, std::size_t n) {
+    s.resize(std::max(s.size(), n), ' ');
+    return s;
+}
 
 void add_identify(CLI::App& eval, Report& report) {
     auto* cmd = eval.add_subcommand(
@@ -115,6 +123,8 @@ void add_identify(CLI::App& eval, Report& report) {
         ->check(CLI::ExistingFile);
     cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
     cmd->add_option("--image", o->image, "write the confusion matrix of the built library (PNG)");
+    cmd->add_flag("--no-appearance", o->no_appearance,
+                  "lip dimensions only (no mouth-crop cavity and teeth features)");
     cmd->callback([o, &report] {
         std::vector<author::ClipSpec> clips;
         if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
@@ -128,28 +138,42 @@ void add_identify(CLI::App& eval, Report& report) {
         opt.build.base = author::BaseLibrary{library::read_library(starter), starter};
         opt.build.fill_uncovered = true;
         const auto built = author::build_from_clips(face, clips, opt);
-        const auto mine = author::evaluate_identification(face, built.report.library, built.pooled);
-        const auto ref = author::evaluate_identification(face, opt.build.base->library, built.pooled);
+        author::IdentifyOptions io;
+        io.appearance = !o->no_appearance;
+        const auto asset = rig::bundled_parts_asset(samples_dir());
+        if (io.appearance && std::filesystem::exists(asset))
+            io.parts = rig::place_mouth_parts(face.rig, face.mesh, rig::read_parts_asset(asset, rig::parse_unit("cm")));
+        const auto mine = author::evaluate_identification(face, built.report.library, built, io);
+        const auto ref = author::evaluate_identification(face, opt.build.base->library, built, io);
+        std::string features;
+        for (const auto& f : mine.features) features += (features.empty() ? "" : ", ") + f;
         report.lines.push_back("identification of the eight Table 2 classes on " + face.rig.id +
-                               " (machine observer: nearest real-clip centroid of width, openness, outer height)");
-        report.lines.push_back("class        stimuli  real  built %  starter %  paper %");
+                               " (machine observer: nearest real-clip centroid of " + features + ")");
+        report.lines.push_back("class        stimuli  real  built %  starter %  paper %  observer on real (leave one out) %");
         ordered_json rows = ordered_json::array();
         for (std::size_t k = 0; k < mine.classes.size(); ++k) {
-            std::string name = mine.classes[k];
-            name.resize(std::max<std::size_t>(name.size(), 13), ' ');
-            report.lines.push_back(name + std::to_string(mine.stimuli[k]) + "        " +
-                                   std::to_string(mine.real_samples[k]) + "    " + fixed(100 * mine.correct[k], 0) +
-                                   "        " + fixed(100 * ref.correct[k], 0) + "         " +
-                                   paper_rate(k));
+            const auto& rc = mine.real_correct[k];
+            report.lines.push_back(padded(mine.classes[k], 13) + padded(std::to_string(mine.stimuli[k]), 9) +
+                                   padded(std::to_string(mine.real_samples[k]), 6) + padded(percent(mine.correct[k]), 9) +
+                                   padded(percent(ref.correct[k]), 11) + padded(paper_rate(k), 9) +
+                                   (rc ? percent(*rc) : "-"));
             rows.push_back({{"class", mine.classes[k]}, {"stimuli", mine.stimuli[k]},
                             {"real_samples", mine.real_samples[k]}, {"built", mine.correct[k]},
-                            {"starter", ref.correct[k]}, {"rates", mine.rates[k]}});
+                            {"starter", ref.correct[k]}, {"rates", mine.rates[k]},
+                            {"centroid", mine.centroids[k]},
+                            {"real_leave_one_out", rc ? ordered_json(*rc) : ordered_json(nullptr)}});
         }
-        report.lines.push_back("mean         " + std::string(21, ' ') + fixed(100 * mine.mean_correct, 0) +
-                               "        " + fixed(100 * ref.mean_correct, 0));
+        report.lines.push_back(padded("mean", 28) + padded(percent(mine.mean_correct), 9) +
+                               padded(percent(ref.mean_correct), 20) + percent(mine.real_mean_correct));
         std::string answers = "answers (built):";
-        for (const auto& a : mine.answers)
+        ordered_json stim = ordered_json::array();
+        for (const auto& a : mine.answers) {
             answers += " " + a.code + "->" + (a.answered >= 0 ? mine.classes[static_cast<std::size_t>(a.answered)] : "?");
+            stim.push_back({{"code", a.code}, {"presented", mine.classes[static_cast<std::size_t>(a.presented)]},
+                            {"answered", a.answered >= 0 ? ordered_json(mine.classes[static_cast<std::size_t>(a.answered)])
+                                                         : ordered_json(nullptr)},
+                            {"features", a.features}});
+        }
         report.lines.push_back(answers);
         if (!o->image.empty()) {
             render::write_png(o->image, media::confusion_matrix_image(mine.classes, mine.rates,
@@ -157,8 +181,10 @@ void add_identify(CLI::App& eval, Report& report) {
                                                                            " (built library)"));
             report.lines.push_back("wrote " + o->image);
         }
-        report.summary = {{"command", "eval identify"}, {"rig", face.rig.id}, {"classes", rows},
-                          {"mean_built", mine.mean_correct}, {"mean_starter", ref.mean_correct}};
+        report.summary = {{"command", "eval identify"}, {"rig", face.rig.id}, {"features", mine.features},
+                          {"spread", mine.spread}, {"classes", rows}, {"stimuli", stim},
+                          {"mean_built", mine.mean_correct}, {"mean_starter", ref.mean_correct},
+                          {"real_leave_one_out_mean", mine.real_mean_correct}};
         if (!o->image.empty()) report.summary["image"] = o->image;
     });
 }

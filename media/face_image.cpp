@@ -7,6 +7,7 @@
 
 #include "media/detail/canvas.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/landmarks68.h"
 
 namespace oris::media {
 
@@ -45,12 +46,14 @@ std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
     return {centre, radius};
 }
 
-render::Image render_face(render::Renderer& renderer,
-                          const rig::RiggedFace& face,
-                          const std::vector<glm::dvec3>& positions,
-                          render::View view,
-                          bool show_muscles,
-                          const ExtraParts* parts) {
+namespace {
+
+// What render_face draws: the mesh with its regions (parts, backdrop) and the camera's options.
+std::pair<render::RenderMesh, render::RenderOptions> face_scene(const rig::RiggedFace& face,
+                                                                const std::vector<glm::dvec3>& positions,
+                                                                render::View view,
+                                                                bool show_muscles,
+                                                                const ExtraParts* parts) {
     render::RenderMesh rm;
     rm.positions = positions;
     rm.triangles = rig::triangulate(face.mesh);
@@ -118,7 +121,44 @@ render::Image render_face(render::Renderer& renderer,
             opt.segments.push_back({pt(t0), pt(t1), glm::vec3(1.0f, 0.8f, 0.2f)});
         }
     }
+    return {std::move(rm), std::move(opt)};
+}
+
+}  // namespace
+
+render::Image render_face(render::Renderer& renderer,
+                          const rig::RiggedFace& face,
+                          const std::vector<glm::dvec3>& positions,
+                          render::View view,
+                          bool show_muscles,
+                          const ExtraParts* parts) {
+    const auto [rm, opt] = face_scene(face, positions, view, show_muscles, parts);
     return renderer.render(rm, opt);
+}
+
+MouthPicture render_mouth(render::Renderer& renderer,
+                          const rig::RiggedFace& face,
+                          const std::vector<glm::dvec3>& positions,
+                          const ExtraParts* parts) {
+    auto [rm, opt] = face_scene(face, positions, render::View::Front, false, parts);
+    const auto& lm = face.rig.landmarks;
+    const auto& rest = face.mesh.positions;
+    // Framed like a video mouth crop (capture/mouth_crops.h): the lips at rest with their width
+    // again as margin, so the crop's side is about twice the mouth's width.
+    const glm::dvec3 left = rest[static_cast<std::size_t>(lm[lm68::kOuterCornerL])];
+    const glm::dvec3 right = rest[static_cast<std::size_t>(lm[lm68::kOuterCornerR])];
+    opt.target = 0.5 * (left + right);
+    opt.radius = glm::length(left - right);
+    MouthPicture out;
+    out.image = renderer.render(rm, opt);
+    std::vector<glm::dvec3> points;
+    for (int i = 0; i < kMouthPointCount; ++i) points.push_back(positions[static_cast<std::size_t>(lm[lm68::kMouthFirst + i])]);
+    points.push_back(rest[static_cast<std::size_t>(lm[lm68::kEyeOuterR])]);
+    points.push_back(rest[static_cast<std::size_t>(lm[lm68::kEyeOuterL])]);
+    const auto px = render::project_to_pixels(rm, opt, out.image.width, out.image.height, points);
+    for (int i = 0; i < kMouthPointCount; ++i) out.mouth_px[static_cast<std::size_t>(i)] = px[static_cast<std::size_t>(i)];
+    out.face_scale_px = glm::length(px[kMouthPointCount] - px[kMouthPointCount + 1]);
+    return out;
 }
 
 void label_image(render::Image& image, const std::string& text) {

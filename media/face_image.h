@@ -8,11 +8,13 @@
 #include <utility>
 #include <vector>
 
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "render/render.h"
 #include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
+#include "rig/vocab/lip_track.h"
 
 namespace oris::media {
 
@@ -42,6 +44,19 @@ render::Image render_face(render::Renderer& renderer,
                           const std::vector<glm::dvec3>& positions,
                           render::View view,
                           bool show_muscles,
+                          const ExtraParts* parts = nullptr);
+
+//! The mouth front on, framed like a video mouth crop (capture/mouth_crops.h: about twice the
+//! mouth's rest width square, in a square renderer), and where the rig's 20 mouth landmarks
+//! (iBUG 48-67, posed) and its face scale (rest outer eye corners) land in it, in pixels.
+struct MouthPicture {
+    render::Image image;
+    std::array<glm::dvec2, kMouthPointCount> mouth_px{};  //!< x right, y down
+    double face_scale_px = 0;
+};
+MouthPicture render_mouth(render::Renderer& renderer,
+                          const rig::RiggedFace& face,
+                          const std::vector<glm::dvec3>& positions,
                           const ExtraParts* parts = nullptr);
 
 //! Writes `text` (e.g. a viseme code or an emotion name) in the top-left corner of `image`, white

@@ -979,6 +979,23 @@ Renderer::Renderer(int width, int height, int samples)
 
 Renderer::~Renderer() = default;
 
+std::vector<glm::dvec2> project_to_pixels(const RenderMesh& mesh,
+                                          const RenderOptions& options,
+                                          int width,
+                                          int height,
+                                          const std::vector<glm::dvec3>& points) {
+    if (width <= 0 || height <= 0) throw InvalidInput("project_to_pixels: the picture has no pixels");
+    const Camera camera = make_camera(mesh, options, width, height);
+    std::vector<glm::dvec2> out;
+    out.reserve(points.size());
+    for (const auto& p : points) {
+        const glm::dvec4 c = camera.projection * camera.view * glm::dvec4(p, 1.0);
+        const double w = std::abs(c.w) > 1e-12 ? c.w : 1e-12;
+        out.push_back({(c.x / w + 1.0) * 0.5 * width, (1.0 - c.y / w) * 0.5 * height});
+    }
+    return out;
+}
+
 Image Renderer::render(const RenderMesh& mesh, const RenderOptions& options) {
     validate(mesh, options);
     return impl_->draw(mesh, options);

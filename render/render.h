@@ -109,6 +109,15 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
+//! Where `points` (mm) land in a `width` x `height` picture of `mesh` rendered with `options`
+//! (the same camera as Renderer::render): pixels, x right, y down (rows top to bottom, pixel
+//! centres at +0.5). Needs no renderer.
+std::vector<glm::dvec2> project_to_pixels(const RenderMesh& mesh,
+                                          const RenderOptions& options,
+                                          int width,
+                                          int height,
+                                          const std::vector<glm::dvec3>& points);
+
 //! The PNG file of an image, in memory.
 //! \throw oris::InvalidInput when the image's size and bytes disagree; oris::IoError when
 //! encoding fails.

@@ -5,6 +5,7 @@ add_executable(author_test
   report_html_test.cpp
   corpus_build_test.cpp
   eval_corpus_test.cpp
+  mouth_appearance_test.cpp
   eval_scans_test.cpp
   calibrate_test.cpp)
 target_link_libraries(author_test PRIVATE oris::author GTest::gtest_main oris_warnings)

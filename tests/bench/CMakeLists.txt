@@ -4,7 +4,7 @@ target_compile_definitions(bench_pose PRIVATE ORIS_SAMPLES_DIR="${PROJECT_SOURCE
 target_compile_options(bench_pose PRIVATE -Wno-maybe-uninitialized)
 
 # Pipeline modules' benchmarks: tests/bench/<module>.cmake, each adding its bench_<module> target.
-foreach(module capture fit library)
+foreach(module capture fit library author)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${module}.cmake)
   endif()

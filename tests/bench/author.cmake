@@ -1,6 +1,6 @@
 # bench_author: `oris build`'s path from video to fitted library entries — one 3-s GRID clip with
 # its word alignment, all stages (capture, phone timings, key postures, pool, fit) and each
-# stage's share — and a batch of the 11 bundled clips of talker s1 built in one process with
+# stage's share — and a batch of the 10 bundled s1 clips with a .align built in one process with
 # --jobs 1 and 2, next to the decode-only rate of the same clips on the same two threads.
 # Run it on one core for the single clip, on two for the batch:
 #   taskset -c 0 <build>/tests/bench/bench_author --benchmark_filter=OneClip

@@ -5,6 +5,7 @@ add_executable(author_test
   report_html_test.cpp
   corpus_build_test.cpp
   eval_corpus_test.cpp
+  mouth_appearance_test.cpp
   eval_scans_test.cpp
   calibrate_test.cpp
   arkit_test.cpp)

@@ -46,6 +46,11 @@ std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
     return {centre, radius};
 }
 
+namespace {
+// The rendered lip colour reaches this many face scales behind the inner upper lip P62.
+constexpr double kLipWrapDepthFraction = 0.2;
+}  // namespace
+
 std::vector<float> lip_border_distances(const rig::RiggedFace& face) {
     const auto& rig = face.rig;
     const auto border = rig::vermilion_border(face.mesh, rig.landmarks, rig.frame);
@@ -59,8 +64,12 @@ std::vector<float> lip_border_distances(const rig::RiggedFace& face) {
             const glm::dvec2 p(glm::dot(d, rig.frame.x), glm::dot(d, rig.frame.y));
             const double dist = rig::distance_to_loop(p, border);
             const bool inside = rig::inside_loop(p, border);
-            // a lip vertex by its signed distance; skin inside the curve (behind the lips) is skin
-            out[v] = static_cast<float>(r == 1 ? (inside ? dist : -dist) : (inside ? -1.0 : -dist));
+            // a lip vertex by its signed distance; skin inside the curve is lip where the lips
+            // wrap back at the corners (MakeHuman: to 0.16 s behind P62), skin farther back
+            const double depth = glm::dot(face.mesh.positions[v] - face.mesh.positions[static_cast<std::size_t>(
+                                                                      rig.landmarks[62])], rig.frame.z);
+            const bool wrap = depth > -kLipWrapDepthFraction * rig.face_scale_mm;
+            out[v] = static_cast<float>(r == 1 || (inside && wrap) ? (inside ? dist : -dist) : (inside ? -1.0 : -dist));
         } else {
             out[v] = -1.0f;  // the eyes meet skin
         }

@@ -437,10 +437,21 @@ VertexLabels label_vertices(const Mesh& mesh,
         return poly;
     };
     const auto eye_r = polygon(36, 41), eye_l = polygon(42, 47);
-    // The vermilion border: a closed centripetal Catmull-Rom curve through the outer-lip landmarks
-    // 48..59 in the face plane (vermilion_border), not the mesh's edge path between them, whose
-    // zigzag coloured spikes of skin on a dense mesh.
-    const std::vector<glm::dvec2> outer_lip = lm.has(48) ? vermilion_border(mesh, lm, frame) : std::vector<glm::dvec2>{};
+    // The vermilion border: the edge path through the outer-lip landmarks 48..59, denser than
+    // the twelve landmarks themselves, so a coarse mesh gets its whole lip coloured.
+    std::vector<int> border;
+    for (int p = 48; p <= 59; ++p) {
+        const int a = lm[p], b = lm[p == 59 ? 48 : p + 1];
+        auto seg = shortest_path(mesh, adj, a, b);
+        if (seg.empty()) {
+            border.clear();
+            break;
+        }
+        border.insert(border.end(), seg.begin(), seg.end() - 1);
+    }
+    std::vector<glm::dvec2> outer_lip;
+    for (int v : border) outer_lip.push_back(in_plane(frame, mesh.positions[static_cast<std::size_t>(v)]));
+    if (outer_lip.size() < 12) outer_lip = polygon(48, 59);
     const glm::dvec3 lip_front = mesh.positions[static_cast<std::size_t>(lm[lm68::kInnerTop])];
     const glm::dvec3 eye_front = 0.5 * (mesh.positions[static_cast<std::size_t>(lm[36])] +
                                         mesh.positions[static_cast<std::size_t>(lm[45])]);
@@ -465,14 +476,11 @@ VertexLabels label_vertices(const Mesh& mesh,
             L.excluded[v] = 1;
             continue;
         }
-        // the lips wrap back at the corners (MakeHuman: to 0.16 s behind P62)
-        const bool front_of_lips = glm::dot(mesh.positions[v] - lip_front, frame.z) > -0.2 * s;
-        if (front_of_lips && outer_lip.size() >= 12 &&
-            (inside_polygon(p, outer_lip) || distance_to_loop(p, outer_lip) < kLipBorderToleranceFraction * s))
-            L.region[v] = 1;
+        const bool front_of_lips = glm::dot(mesh.positions[v] - lip_front, frame.z) > -0.12 * s;
+        if (front_of_lips && outer_lip.size() >= 12 && inside_polygon(p, outer_lip)) L.region[v] = 1;
     }
-    for (int p = 48; p <= 59; ++p)
-        if (lm.has(p) && !interior[static_cast<std::size_t>(lm[p])]) L.region[static_cast<std::size_t>(lm[p])] = 1;
+    for (int v : border)
+        if (L.region[static_cast<std::size_t>(v)] == 0) L.region[static_cast<std::size_t>(v)] = 1;
     for (std::size_t v = 0; v < n; ++v)
         if (arc[v] || static_cast<int>(v) == corner_a || static_cast<int>(v) == corner_b) L.region[v] = 1;
     return L;

@@ -171,13 +171,13 @@ TEST(Cli, AFailedWriteLeavesTheExistingFileAlone) {
     EXPECT_EQ(fs::file_size(out), before);
 }
 
-TEST(Cli, DemoPlacesPosesAndRendersBothFaces) {
+TEST(Cli, DemoPlacesPosesAndRendersEveryBundledFace) {
     const fs::path out = work() / "demo";
     const auto r = oris("demo --size 128 -o " + out.string() + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    ASSERT_EQ(j["faces"].size(), 2u);
-    for (const char* face : {"mediapipe", "makehuman"}) {
+    ASSERT_EQ(j["faces"].size(), 3u);  // issue 15: the ICT face too
+    for (const char* face : {"mediapipe", "makehuman", "ict"}) {
         EXPECT_TRUE(fs::exists(out / face / "rig.json")) << face;
         EXPECT_TRUE(fs::exists(out / face / "muscles_contact_sheet.png")) << face;
         EXPECT_TRUE(fs::exists(out / face / "muscle_jaw.png")) << face;

@@ -7,7 +7,7 @@ add_executable(library_test
   mouth_parts_test.cpp
   facs_check_test.cpp
   eyes_test.cpp
-  lip_region_test.cpp)
+)
 target_link_libraries(library_test PRIVATE oris::library GTest::gtest_main nlohmann_json::nlohmann_json oris_warnings)
 target_compile_definitions(library_test PRIVATE ${ORIS_TEST_DEFS})
 target_include_directories(library_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)

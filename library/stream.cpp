@@ -302,7 +302,7 @@ struct StreamAnimator::State {
         const double until = final_until();
         if (committed && committed->s.t > t) committed.reset();  // an earlier t: start again
         if (!committed && final_keys > 0) {
-            committed.emplace();
+            committed = Dynamics{};  // (not emplace(): clang 14 sees Dynamics as not default-constructible here)
             start_dynamics(*committed);
         }
         if (committed) {

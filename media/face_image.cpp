@@ -221,6 +221,7 @@ render::Image labelled_sheet(const std::vector<SheetCell>& cells, int columns) {
         cairo_set_source_rgb(cr, kCaptionStripRgb[0] / 255.0, kCaptionStripRgb[1] / 255.0, kCaptionStripRgb[2] / 255.0);
         cairo_fill(cr);
         // each line shrunk to the cell's width, less a margin
+        const double cell_x = ox;  // (a structured binding: clang 14 cannot capture it)
         auto line = [&](const std::string& text, double size, bool bold, double baseline, double grey) {
             if (text.empty()) return;
             out.font(size, bold);
@@ -228,7 +229,7 @@ render::Image labelled_sheet(const std::vector<SheetCell>& cells, int columns) {
             const double tw = out.text_width(text);
             if (tw > room) out.font(size * room / tw, bold);
             cairo_set_source_rgb(cr, grey, grey, grey);
-            out.text(ox + 0.5 * w, baseline, text, 0.5);
+            out.text(cell_x + 0.5 * w, baseline, text, 0.5);
         };
         const auto& c = cells[static_cast<std::size_t>(i)];
         line(c.title, f, true, top + 1.15 * f, 1.0);

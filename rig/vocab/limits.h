@@ -7,6 +7,7 @@
 //! The defaults are far above any face, clip or transcript oris is meant for (a 10-hour
 //! transcript, a 5-million-vertex scan) and far below what would exhaust memory or time.
 
+#include <cmath>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -103,7 +104,8 @@ inline void set_limit_from_option(std::string_view spec) {
 inline void check_limit(Limit which, double count, const std::string& where) {
     const auto& info = kLimitDefaults[static_cast<std::size_t>(which)];
     const auto n = limit(which);
-    if (!(count <= static_cast<double>(n)))  // also refuses NaN
+    if (std::isnan(count)) throw InvalidInput(where + ": " + std::string(info.what) + " is not a number");
+    if (!(count <= static_cast<double>(n)))
         throw InvalidInput(where + ": " + std::string(info.what) + " is " +
                            (count > 1e15 ? std::string("too large") : std::to_string(static_cast<long long>(count))) +
                            ", above the limit of " + std::to_string(n) + " (raise it with `oris --limit " +

@@ -8,6 +8,7 @@
 
 #include <pocketsphinx.h>
 #include <sphinxbase/err.h>
+#include <sphinxbase/jsgf.h>
 
 #include <unistd.h>
 
@@ -154,6 +155,25 @@ std::vector<std::int16_t> dithered(const std::vector<std::int16_t>& samples) {
         out[i] = static_cast<std::int16_t>(
             std::clamp(std::lround(samples[i] + noise(rng)), -32768L, 32767L));
     return out;
+}
+
+// ps_set_jsgf_string() as pocketsphinx 5prealpha (Debian 12) has it, less its leak: it never
+// frees the parsed grammar (LeakSanitizer: about 10 kB a call; fixed upstream since). The
+// grammar's public rule becomes the FSG search `name`, weighted by the decoder's -lw.
+int set_grammar(ps_decoder_t* ps, const char* name, const std::string& jsgf_text) {
+    jsgf_t* jsgf = jsgf_parse_string(jsgf_text.c_str(), nullptr);
+    if (!jsgf) return -1;
+    int result = -1;
+    if (jsgf_rule_t* rule = jsgf_get_public_rule(jsgf)) {
+        fsg_model_t* fsg =
+            jsgf_build_fsg(jsgf, rule, ps_get_logmath(ps), cmd_ln_float32_r(ps_get_config(ps), "-lw"));
+        if (fsg) {
+            result = ps_set_fsg(ps, name, fsg);
+            fsg_model_free(fsg);
+        }
+    }
+    jsgf_grammar_free(jsgf);
+    return result;
 }
 
 }  // namespace
@@ -314,7 +334,7 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
     }
     g << " [ sil ];\n";
     Decoder dec = make_decoder(options, dict_file.path(), kAlignBeam, kAlignWordBeam, "6.5");
-    if (ps_set_jsgf_string(dec.ps, "align", g.str().c_str()) < 0)
+    if (set_grammar(dec.ps, "align", g.str()) < 0)
         throw IoError("pocketsphinx: cannot build the phone grammar for --text");
     const Decoded forced = decode(dec, "align", audio);
     if (!forced.ok) {

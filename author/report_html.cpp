@@ -11,6 +11,7 @@
 #include "render/render.h"
 #include "rig/deform.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/html.h"
 
 namespace oris::author {
 namespace {
@@ -19,25 +20,6 @@ std::string dim_name(LipDim d) { return std::string(kLipDimNames[static_cast<std
 
 std::string png_data_uri(const render::Image& img) {
     return "data:image/png;base64," + base64(render::encode_png(img));
-}
-
-std::string html_escape(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '<')
-            o += "&lt;";
-        else if (c == '>')
-            o += "&gt;";
-        else if (c == '&')
-            o += "&amp;";
-        else if (c == '"')
-            o += "&quot;";
-        else if (c == '\'')
-            o += "&#39;";
-        else
-            o += c;
-    }
-    return o;
 }
 
 //! Bar chart of each checked entry's worst |residual|, with the tolerance line.

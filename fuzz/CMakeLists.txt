@@ -6,7 +6,7 @@ add_library(oris_fuzz_readers STATIC
   ${PROJECT_SOURCE_DIR}/capture/detail/mpeg_ps.cpp
   ${PROJECT_SOURCE_DIR}/cli/common.cpp)
 target_link_libraries(oris_fuzz_readers
-  PUBLIC oris::rig oris::trackio oris::speech oris::fit oris::library CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC oris::rig oris::trackio oris::speech oris::fit oris::library oris::gltf CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE oris_warnings)
 target_compile_definitions(oris_fuzz_readers PRIVATE
   ORIS_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/samples" ORIS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -17,7 +17,7 @@ if(ORIS_FUZZ)
   set(ORIS_FUZZ_READERS
     mesh_obj mesh_ply mesh_off mesh_stl rig landmarks library targets lip_track_json
     activation_track emotion_track transcript_lab transcript_textgrid transcript_mfa
-    transcript_rhubarb_tsv transcript_rhubarb_json transcript_align transcript_tsv mpeg_ps audio
+    transcript_rhubarb_tsv transcript_rhubarb_json transcript_align transcript_tsv mpeg_ps lip_line dictionary glb audio
     set_option emotion_option)
   add_custom_target(oris_fuzzers)
   foreach(reader IN LISTS ORIS_FUZZ_READERS)

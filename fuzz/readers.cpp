@@ -11,14 +11,17 @@
 #include "cli/common.h"
 #include "fit/activation_track_io.h"
 #include "fit/viseme_targets.h"
+#include "gltf/viewer.h"
 #include "library/animate.h"
 #include "library/viseme_library.h"
 #include "rig/landmarks.h"
 #include "rig/mesh.h"
+#include "rig/place.h"
 #include "rig/rig_io.h"
 #include "rig/track_io.h"
 #include "rig/vocab/errors.h"
 #include "speech/audio.h"
+#include "speech/pronouncing_dictionary.h"
 #include "speech/transcript.h"
 
 namespace oris::fuzz {
@@ -80,17 +83,23 @@ constexpr Reader kReaders[] = {
          (void)capture::detail::describe(c);
          return p.string();
      }},
+    {"lip_line", ".txt", [](const fs::path& p) { (void)rig::read_vertex_loop(p.string()); return p.string(); }},
+    {"dictionary", ".dict",
+     [](const fs::path& p) { (void)speech::PronouncingDictionary::read(p); return p.string(); }},
+    {"glb", ".glb", [](const fs::path& p) { (void)gltf::read_glb_summary(p); return p.string(); }},
     {"audio", ".wav", [](const fs::path& p) { (void)speech::decode_audio(p); return p.string(); }},
     {"set_option", ".txt",
      [](const fs::path& p) {
          (void)cli::parse_set(contents(p), sample_rig());
          return std::string("--set");
-     }},
+     },
+     "--set"},
     {"emotion_option", ".txt",
      [](const fs::path& p) {
          (void)library::parse_emotion(contents(p));
          return std::string("emotion");
-     }},
+     },
+     "emotion"},
 };
 
 }  // namespace
@@ -105,8 +114,7 @@ const Reader* find_reader(std::string_view name) {
 
 Outcome feed(const Reader& reader, const fs::path& path) {
     // The name a message must contain: the path for files, the option for option parsers.
-    const std::string name = reader.ext == ".txt" ? (reader.name == "set_option" ? "--set" : "emotion")
-                                                  : path.string();
+    const std::string name = reader.option.empty() ? path.string() : std::string(reader.option);
     auto check_named = [&](const std::exception& e) {
         const std::string what = e.what();
         if (what.find(name) == std::string::npos)

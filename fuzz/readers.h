@@ -16,8 +16,11 @@ namespace oris::fuzz {
 struct Reader {
     std::string_view name;  //!< the fuzz target is fuzz_<name>
     std::string_view ext;   //!< the extension the input is written with (selects the format)
-    //! Reads `path`; returns the name its error messages must contain.
+    //! Reads `path` (its contents, for an option parser); returns the name its messages contain.
     std::string (*read)(const std::filesystem::path& path);
+    //! For an option parser, the option its error messages must name; "" for a file reader,
+    //! whose messages must name the file.
+    std::string_view option = {};
 };
 
 std::span<const Reader> readers();

@@ -10,6 +10,8 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/base64.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/html.h"
+#include "rig/vocab/json_io.h"
 
 namespace oris::gltf {
 namespace {
@@ -196,7 +198,7 @@ audio { width: 100%; }
 }  // namespace
 
 std::string read_glb_json(const fs::path& glb) {
-    const auto b = read_bytes(glb, "the glTF binary");
+    const std::string b = jsonio::read_whole_file(glb, "the glTF binary");
     auto u32 = [&](std::size_t at) {
         std::uint32_t v = 0;
         std::memcpy(&v, b.data() + at, 4);
@@ -207,24 +209,47 @@ std::string read_glb_json(const fs::path& glb) {
     const std::uint32_t len = u32(12);
     if (u32(16) != 0x4E4F534A || 20 + static_cast<std::size_t>(len) > b.size())
         throw InvalidInput(glb.string() + ": the first chunk is not the JSON chunk");
-    return {b.begin() + 20, b.begin() + 20 + len};
+    return b.substr(20, len);
+}
+
+namespace {
+
+// j[key] when j is an object holding key, else null.
+const nlohmann::json* member(const nlohmann::json& j, const char* key) {
+    if (!j.is_object()) return nullptr;
+    const auto it = j.find(key);
+    return it == j.end() ? nullptr : &*it;
+}
+
+}  // namespace
+
+ViewReport read_glb_summary(const fs::path& glb) {
+    ViewReport report;
+    const auto j = jsonio::parse_text(read_glb_json(glb), glb.string());
+    if (!j.is_object()) throw InvalidInput(glb.string() + ": the JSON chunk is not a JSON object");
+    if (const auto* meshes = member(j, "meshes"); meshes && meshes->is_array() && !meshes->empty()) {
+        const auto* extras = member((*meshes)[0], "extras");
+        if (const auto* names = extras ? member(*extras, "targetNames") : nullptr; names && names->is_array())
+            for (const auto& n : *names)
+                if (n.is_string()) report.target_names.push_back(n.get<std::string>());
+    }
+    const auto* animations = member(j, "animations");
+    report.animated = animations && animations->is_array() && !animations->empty();
+    const auto* asset = member(j, "asset");
+    const auto* extras = asset ? member(*asset, "extras") : nullptr;
+    if (const auto* audio = extras ? member(*extras, "audio") : nullptr; audio && audio->is_string()) {
+        report.audio = audio->get<std::string>();
+        if (report.audio.empty() || fs::path(report.audio).has_root_path() ||
+            report.audio.find('\0') != std::string::npos)
+            throw InvalidInput(glb.string() + ": asset.extras.audio: expected a file name relative to the .glb");
+    }
+    return report;
 }
 
 ViewReport write_viewer(const fs::path& glb, const fs::path& html, const fs::path& three_dir) {
-    ViewReport report;
-    const nlohmann::json j = nlohmann::json::parse(read_glb_json(glb), nullptr, false);
-    if (j.is_discarded()) throw InvalidInput(glb.string() + ": the JSON chunk is not JSON");
-    if (j.contains("meshes") && !j["meshes"].empty()) {
-        const auto& m = j["meshes"][0];
-        if (m.contains("extras") && m["extras"].contains("targetNames"))
-            for (const auto& n : m["extras"]["targetNames"])
-                if (n.is_string()) report.target_names.push_back(n.get<std::string>());
-    }
-    report.animated = j.contains("animations") && !j["animations"].empty();
+    ViewReport report = read_glb_summary(glb);
     std::string audio_uri;
-    if (j.contains("asset") && j["asset"].contains("extras") && j["asset"]["extras"].contains("audio") &&
-        j["asset"]["extras"]["audio"].is_string()) {
-        report.audio = j["asset"]["extras"]["audio"].get<std::string>();
+    if (!report.audio.empty()) {
         const fs::path wav = glb.parent_path() / report.audio;
         audio_uri = "data:audio/wav;base64," + base64(read_bytes(wav, "the audio named in asset.extras.audio"));
     }
@@ -238,7 +263,7 @@ ViewReport write_viewer(const fs::path& glb, const fs::path& html, const fs::pat
                                       {"oris/BufferGeometryUtils.js", js_module_uri(utils)},
                                       {"oris/GLTFLoader.js", js_module_uri(loader)},
                                       {"oris/OrbitControls.js", js_module_uri(orbit)}};
-    const std::string title = glb.filename().string();
+    const std::string title = html_escape(glb.filename().string());
     const auto glb_bytes = read_bytes(glb, "the glTF binary");
     write_file_atomically(html, [&](std::ostream& out) {
         out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << title

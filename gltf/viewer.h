@@ -30,6 +30,12 @@ struct ViewReport {
 //! The JSON chunk of a .glb file, checked for the GLB header. \throw oris::IoError / InvalidInput
 std::string read_glb_json(const std::filesystem::path& glb);
 
+//! What `oris view` shows of a .glb: its morph target names (mesh 0's extras.targetNames), whether
+//! it is animated, the audio file it names (asset.extras.audio, a path relative to the .glb).
+//! \throw oris::IoError / InvalidInput naming the file: not a GLB, a JSON chunk that is not JSON
+//!        or nests deeper than the json-depth limit, an audio name that is absolute.
+ViewReport read_glb_summary(const std::filesystem::path& glb);
+
 //! Writes the page for `glb` to `html` atomically; `three_dir` is the three npm package folder.
 //! \throw oris::IoError naming a missing file (the .glb, its audio, three.js); oris::InvalidInput
 //! for a file that is not a GLB.

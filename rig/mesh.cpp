@@ -113,17 +113,55 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
         check_limit(Limit::MeshFaces, faces, name);
     };
     if (ext == ".ply") {
+        // The header is checked line by line: OpenMesh's PLY reader loops for ever on some
+        // malformed headers (an `element` line without a count; fuzz_mesh_ply).
+        auto bad = [&](int line_no, const std::string& what) {
+            throw InvalidInput(name + ":" + std::to_string(line_no) + ": PLY header: " + what);
+        };
+        const auto is_type = [](const std::string& t) {
+            for (const char* k : {"char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8",
+                                  "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"})
+                if (t == k) return true;
+            return false;
+        };
         std::string line;
-        for (int n = 0; n < 1000 && std::getline(in, line); ++n) {
+        int line_no = 0;
+        bool ended = false;
+        while (!ended && line_no < 1000 && std::getline(in, line)) {
+            ++line_no;
+            if (!line.empty() && line.back() == '\r') line.pop_back();
             std::istringstream ss(line);
-            std::string tag, element;
-            double count = 0;
+            std::string tag;
             ss >> tag;
-            if (tag == "end_header") break;
-            if (tag != "element" || !(ss >> element >> count)) continue;
-            if (element == "vertex") check(count, 0);
-            if (element == "face") check(0, count);
+            if (line_no == 1) {
+                if (tag != "ply") return;  // not a PLY file at all: OpenMesh refuses it (IoError)
+                continue;
+            }
+            if (tag == "end_header") {
+                ended = true;
+            } else if (tag == "format") {
+                std::string f, version;
+                if (!(ss >> f >> version) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian"))
+                    bad(line_no, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            } else if (tag == "element") {
+                std::string element, rest;
+                double count = 0;
+                if (!(ss >> element >> count) || count < 0 || (ss >> rest))
+                    bad(line_no, "expected 'element NAME COUNT'");
+                if (element == "vertex") check(count, 0);
+                if (element == "face") check(0, count);
+            } else if (tag == "property") {
+                std::string type, a, b, prop_name;
+                if (!(ss >> type)) bad(line_no, "expected 'property TYPE NAME'");
+                const bool ok = type == "list" ? (ss >> a >> b >> prop_name) && is_type(a) && is_type(b)
+                                               : (ss >> prop_name) && is_type(type);
+                if (!ok) bad(line_no, "expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+            } else if (tag != "comment" && tag != "obj_info" && !tag.empty()) {
+                bad(line_no, "unknown keyword '" + tag.substr(0, 40) + "'");
+            }
         }
+        if (line_no == 0) return;  // empty: OpenMesh reports it
+        if (!ended) bad(line_no, "no end_header");
     } else if (ext == ".off") {
         // OpenMesh's OFF reader misreads anything irregular (a comment line is taken for data, a
         // bad header takes seconds to refuse): the header is checked here, and comments are

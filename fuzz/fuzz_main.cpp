@@ -16,6 +16,11 @@
 
 #include "fuzz/readers.h"
 
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+    if (const auto* reader = oris::fuzz::find_reader(ORIS_FUZZ_READER)) oris::fuzz::warm_up(*reader);
+    return 0;
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const oris::fuzz::Reader* reader = oris::fuzz::find_reader(ORIS_FUZZ_READER);
     if (!reader) std::abort();

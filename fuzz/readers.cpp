@@ -112,6 +112,12 @@ const Reader* find_reader(std::string_view name) {
     return nullptr;
 }
 
+void warm_up(const Reader& reader) {
+    if (reader.name.starts_with("transcript_") || reader.name == "dictionary")
+        (void)speech::PronouncingDictionary::cmu();
+    if (reader.name == "set_option") (void)sample_rig();
+}
+
 Outcome feed(const Reader& reader, const fs::path& path) {
     // The name a message must contain: the path for files, the option for option parsers.
     const std::string name = reader.option.empty() ? path.string() : std::string(reader.option);

@@ -26,6 +26,10 @@ struct Reader {
 std::span<const Reader> readers();
 const Reader* find_reader(std::string_view name);
 
+//! Loads once what `reader` shares between inputs (the CMU dictionary of the transcript readers,
+//! the sample rig of --set), so that one-time cost is not charged to the first input's timeout.
+void warm_up(const Reader& reader);
+
 enum class Outcome { Accepted, Refused };
 
 //! Feeds `path` to `reader`. \throw std::logic_error describing the defect when the reader

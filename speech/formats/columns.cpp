@@ -81,7 +81,13 @@ RawTranscript read_columns(const std::string& text,
             const auto p = l.find("phones:");
             if (p != std::string::npos) {
                 const auto rest = split_ws(l.substr(p + 7));
-                if (!rest.empty()) out.declared_set = parse_phone_set(rest[0]);
+                if (!rest.empty()) {
+                    try {
+                        out.declared_set = parse_phone_set(rest[0]);
+                    } catch (const InvalidInput& e) {  // name the file and line (fuzz_transcript_tsv)
+                        throw InvalidInput(where(name, n) + ": " + e.what());
+                    }
+                }
             }
             return;
         }

@@ -4,23 +4,13 @@
 #include <cmath>
 #include <utility>
 
+#include "rig/lip_regions.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::author {
 namespace {
 
-constexpr int kOuterPoints = 12;  // iBUG 48-59, the outer lip contour, in order
-
-// Even-odd rule against the outer lip contour.
-bool inside(const std::array<glm::dvec2, kMouthPointCount>& p, double x, double y) {
-    bool in = false;
-    for (int i = 0, j = kOuterPoints - 1; i < kOuterPoints; j = i++) {
-        const auto& a = p[static_cast<std::size_t>(i)];
-        const auto& b = p[static_cast<std::size_t>(j)];
-        if ((a.y > y) != (b.y > y) && x < (b.x - a.x) * (y - a.y) / (b.y - a.y) + a.x) in = !in;
-    }
-    return in;
-}
+constexpr std::size_t kOuterPoints = 12;  // iBUG 48-59, the outer lip contour, in order
 
 }  // namespace
 
@@ -33,6 +23,7 @@ MouthAppearance mouth_appearance(int width,
         throw InvalidInput("mouth appearance: the picture's size and its pixels disagree");
     if (!(face_scale_px > 0) || !std::isfinite(face_scale_px))
         throw InvalidInput("mouth appearance: the face scale must be positive");
+    const std::vector<glm::dvec2> outer(mouth_px.begin(), mouth_px.begin() + static_cast<std::ptrdiff_t>(kOuterPoints));
     std::vector<double> skin;
     std::vector<std::pair<double, double>> lips;  // luminance, chroma of the pixels inside
     skin.reserve(rgb.size() / 3);
@@ -42,7 +33,7 @@ MouthAppearance mouth_appearance(int width,
             const double r = c[0], g = c[1], b = c[2];
             const double lum = 0.299 * r + 0.587 * g + 0.114 * b;
             const double hi = std::max({r, g, b}), lo = std::min({r, g, b});
-            if (inside(mouth_px, x + 0.5, y + 0.5))
+            if (rig::inside_loop({x + 0.5, y + 0.5}, outer))
                 lips.emplace_back(lum, hi > 0 ? (hi - lo) / hi : 0.0);
             else
                 skin.push_back(lum);

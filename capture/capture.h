@@ -38,6 +38,16 @@ namespace oris::capture {
 //! uncertain by about 5-10 % for any one talker; calibrate with --mm-per-px where it matters.
 inline constexpr double kDefaultEyeCornerDistanceMm = 90.0;
 
+//! How often the tracked face is confirmed by the face detector (near its last place), in frames,
+//! when tracking has not lost it: 10 s at 25 fps. Between confirmations the shape predictor runs
+//! on a box predicted from the previous frame's landmarks, and a face the appearance check loses
+//! is found again by the full-frame detector at once, so the confirmation is only a safety net
+//! for long takes. It was every 25 frames; on the bundled GRID clips the tracked lips are as close
+//! to those of a detection on every frame without the confirmations as with them (`ctest -R
+//! TrackedLips`), and the detector costs as much as the landmark predictor per run: the two
+//! confirmations of a 3-s clip were a fifth of capture's time.
+inline constexpr int kDefaultRedetectEvery = 250;
+
 //! The dlib model from Debian's libdlib-data. Its training data (iBUG 300-W) restricts
 //! commercial use.
 inline constexpr const char* kDefaultModelPath =
@@ -94,7 +104,7 @@ struct CaptureOptions {
     bool smooth = true;               //!< One Euro filter on the landmarks
     double smooth_min_cutoff_hz = 4.0;  //!< cut-off when still, Hz (> 0)
     double smooth_beta = 20.0;        //!< cut-off rise, Hz per face scale per second of speed
-    int redetect_every = 25;          //!< confirm with the detector every N frames (>= 1)
+    int redetect_every = kDefaultRedetectEvery;  //!< confirm with the detector every N frames (>= 1)
     double min_appearance = 0.55;     //!< patch correlation below this: face lost (0..1)
     int neutral_frames = 5;           //!< valid frames averaged as neutral (>= 1)
     //! Which frames are neutral (NeutralChoice).

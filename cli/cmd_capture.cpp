@@ -31,7 +31,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         std::string transcript, transcript_kind = "auto", dictionary = speech::kDefaultDictionaryPath, targets;
         double mm_per_px = 0, profile_mm_per_px = 0, eye_mm = capture::kDefaultEyeCornerDistanceMm;
         double colour_tolerance = 20.0, smooth_cutoff = 0, smooth_beta = -1;
-        int redetect_every = 25, neutral_frames = 5;
+        int redetect_every = capture::kDefaultRedetectEvery, neutral_frames = 5;
         bool neutral_closed = false;
         std::string neutral = capture::to_string(capture::CaptureOptions{}.neutral);
         std::string refine_lips = capture::to_string(capture::CaptureOptions{}.refine_lips);

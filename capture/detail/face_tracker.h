@@ -14,7 +14,7 @@ namespace oris::capture::detail {
 using Landmarks68 = std::array<glm::dvec2, 68>;  //!< image pixels, x right, y down
 
 struct TrackerSettings {
-    int redetect_every = 25;      //!< confirm with the detector every N tracked frames
+    int redetect_every = 250;     //!< confirm with the detector every N tracked frames
     double min_appearance = 0.55; //!< patch correlation below this: the face is lost
 };
 

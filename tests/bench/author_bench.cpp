@@ -4,6 +4,8 @@
 // the wall time (capture, phone timings, key postures, pool, fit; the rest is the per-build
 // set-up: the tracker mapped from the model cache, the rig's deformer).
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
@@ -24,6 +26,15 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path samples() { return ORIS_SAMPLES_DIR; }
+
+// CPU seconds (user + system) of the whole process, all threads: a figure the machine's other
+// load changes far less than the wall time (counter `cpu_ms_per_frame`).
+double process_cpu_s() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+    return s(u.ru_utime) + s(u.ru_stime);
+}
 
 const oris::rig::RiggedFace& face() {
     static const auto f = oris::rig::load_rigged_face(samples() / "makehuman" / "rig.json");
@@ -86,6 +97,7 @@ void BM_BatchDecodeOnly(benchmark::State& state) {
     const auto clips = aligned_clips();
     const int threads = static_cast<int>(state.range(0));
     std::int64_t frames = 0;
+    const double cpu0 = process_cpu_s();
     for (auto _ : state) {
         std::atomic<std::size_t> next{0};
         std::atomic<std::int64_t> n{0};
@@ -105,6 +117,7 @@ void BM_BatchDecodeOnly(benchmark::State& state) {
         frames += n;
     }
     state.SetItemsProcessed(frames);
+    state.counters["cpu_ms_per_frame"] = 1e3 * (process_cpu_s() - cpu0) / static_cast<double>(std::max<std::int64_t>(frames, 1));
 }
 
 // The whole batch in one process, --jobs N.
@@ -114,6 +127,7 @@ void BM_BatchBuild(benchmark::State& state) {
     (void)face();
     std::int64_t frames = 0;
     double capture_s = 0, total_s = 0;
+    const double cpu0 = process_cpu_s();
     for (auto _ : state) {
         const auto b = oris::author::build_from_clips(face(), clips, opt);
         benchmark::DoNotOptimize(b.report.library.visemes.data());
@@ -122,6 +136,7 @@ void BM_BatchBuild(benchmark::State& state) {
         total_s += b.times.total_s;
     }
     state.SetItemsProcessed(frames);
+    state.counters["cpu_ms_per_frame"] = 1e3 * (process_cpu_s() - cpu0) / static_cast<double>(std::max<std::int64_t>(frames, 1));
     state.counters["capture_cpu_share"] = total_s > 0 ? capture_s / (total_s * static_cast<double>(state.range(0))) : 0;
 }
 

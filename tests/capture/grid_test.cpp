@@ -164,3 +164,72 @@ TEST(NeutralClosed, TakesTheLeastOpenFramesAsNeutral) {
 
 }  // namespace
 }  // namespace oris::capture
+
+namespace oris::capture {
+namespace {
+
+// Tracking instead of detecting (capture.h, kDefaultRedetectEvery): on each bundled GRID clip
+// the default capture runs the face detector once and follows the face from the previous
+// frame's landmarks; the reference runs the detector on every frame (near the face) and the
+// landmark predictor on the detector's box. The tracked lips must stay within these distances of
+// the detected ones (means over the clip's frames; the predictor's points move by about a pixel
+// with the box it is given, so a detection every frame is itself that noisy):
+constexpr double kTrackedVsDetectedMouthFs = 0.008;  // mean mouth-point distance, face scales (~0.7 mm)
+constexpr double kTrackedVsDetectedDimMm = 1.0;      // mean |difference| of width and of openness
+// ... and no farther from them than the former policy (a confirmation every 25 frames) was, by
+// more than this share: the confirmations bought no accuracy.
+constexpr double kTrackedVsConfirmedSlack = 0.25;
+
+struct Agreement {
+    double mouth_fs = 0, width_mm = 0, openness_mm = 0;
+};
+
+Agreement agreement(const LipTrack& a, const LipTrack& b) {
+    Agreement g;
+    int n = 0;
+    for (std::size_t i = 0; i < a.frames.size() && i < b.frames.size(); ++i) {
+        const auto &fa = a.frames[i], &fb = b.frames[i];
+        if (!fa.valid || !fb.valid) continue;
+        double d = 0;
+        for (std::size_t k = 0; k < fa.mouth_px.size(); ++k) d += glm::length(fa.mouth_px[k] - fb.mouth_px[k]);
+        g.mouth_fs += d / static_cast<double>(fa.mouth_px.size()) / b.face_scale_px;
+        g.width_mm += std::abs(*fa.mm[LipDim::Width] - *fb.mm[LipDim::Width]);
+        g.openness_mm += std::abs(*fa.mm[LipDim::Openness] - *fb.mm[LipDim::Openness]);
+        ++n;
+    }
+    if (n > 0) {
+        g.mouth_fs /= n;
+        g.width_mm /= n;
+        g.openness_mm /= n;
+    }
+    return g;
+}
+
+TEST(TrackedLips, MatchDetectionOnEveryFrame) {
+    if (!test::have_model()) GTEST_SKIP() << "dlib model not installed (libdlib-data)";
+    CaptureOptions every, confirmed;
+    every.redetect_every = 1;
+    confirmed.redetect_every = 25;
+    Capturer tracked_c(CaptureOptions{}), every_c(every), confirmed_c(confirmed);
+    for (const auto& clip : test::grid_clips()) {
+        CaptureStats st, se;
+        const auto path = test::data() / (clip + ".mpg");
+        const auto tracked = tracked_c.capture(path, &st);
+        const auto detected = every_c.capture(path, &se);
+        const auto old = confirmed_c.capture(path);
+        EXPECT_EQ(st.detector_runs, 1) << clip << ": a 3-s clip tracked from one detection";
+        EXPECT_EQ(se.detector_runs, st.frames) << clip;
+        EXPECT_EQ(st.valid, se.valid) << clip;
+        const auto g = agreement(tracked, detected), o = agreement(old, detected);
+        std::cout << "[ tracked  ] " << clip << ": against a detection every frame, mouth points "
+                  << g.mouth_fs << " face scales (every 25 frames: " << o.mouth_fs << "), width " << g.width_mm
+                  << " mm (" << o.width_mm << "), openness " << g.openness_mm << " mm (" << o.openness_mm << ")\n";
+        EXPECT_LE(g.mouth_fs, kTrackedVsDetectedMouthFs) << clip;
+        EXPECT_LE(g.width_mm, kTrackedVsDetectedDimMm) << clip;
+        EXPECT_LE(g.openness_mm, kTrackedVsDetectedDimMm) << clip;
+        EXPECT_LE(g.mouth_fs, o.mouth_fs * (1 + kTrackedVsConfirmedSlack)) << clip;
+    }
+}
+
+}  // namespace
+}  // namespace oris::capture

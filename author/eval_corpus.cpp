@@ -157,16 +157,40 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
             }
         const auto pooled = fit::pool_viseme_targets(parts, names, options.corpus.pool);
         const auto built = build_library(face, pooled, "pool without " + rc.clip, options.corpus.build);
+        // The frames compared, of the valid ones (what animate_lips animates): all, or the speech's.
+        double speech_from = -1e300, speech_to = 1e300;
+        if (options.speech_only) {
+            speech_from = 1e300;
+            speech_to = -1e300;
+            for (const auto& p : c.phones)
+                if (!speech::is_pause_label(p.label)) {
+                    speech_from = std::min(speech_from, p.start_s);
+                    speech_to = std::max(speech_to, p.end_s);
+                }
+        }
+        std::vector<bool> keep;
         std::vector<double> real_open, real_width;
         for (const auto& f : c.track->frames)
             if (f.valid) {
+                keep.push_back(f.time_s >= speech_from && f.time_s < speech_to);
+                if (!keep.back()) continue;
                 real_open.push_back(f.mm[LipDim::Openness].value_or(0.0));
                 real_width.push_back(f.mm[LipDim::Width].value_or(0.0));
             }
+        auto kept = [&](std::vector<double>& v) {
+            std::size_t n = 0;
+            for (std::size_t k = 0; k < v.size() && k < keep.size(); ++k)
+                if (keep[k]) v[n++] = v[k];
+            v.resize(n);
+        };
         std::vector<double> open, width;
         animate_lips(face, deformer, built.library, c, open, width);
+        kept(open);
+        kept(width);
         rc.built = score(real_open, real_width, open, width, options.max_lag);
         animate_lips(face, deformer, starter, c, open, width);
+        kept(open);
+        kept(width);
         rc.starter = score(real_open, real_width, open, width, options.max_lag);
         rc.frames = static_cast<int>(real_open.size());
         rc.status = "used";

@@ -41,6 +41,10 @@ struct ResynthClip {
 struct ResynthOptions {
     CorpusOptions corpus;  //!< corpus.build.base: the starter (compared, and for filling)
     int max_lag = 2;       //!< frames
+    //! Compare only the frames inside the speech (from the first non-silence phone's start to the
+    //! last one's end): in the pauses the rig rests whatever the talker does (a breath with the
+    //! lips apart, a smile), which no phone timing carries.
+    bool speech_only = false;
 };
 
 struct ResynthReport {

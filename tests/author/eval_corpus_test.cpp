@@ -55,5 +55,32 @@ TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
     EXPECT_GT(*r.mean_built.openness_r, *r.mean_starter.openness_r);
 }
 
+// --speech-only: the pauses are left out of the comparison. GRID's 3-s clips start and end in
+// silence ("sil" in their .align: s1_bbas3a speaks from 0.98 s to 2.26 s), so fewer frames are
+// compared: 30-35 of 75 on these three.
+TEST(EvalCorpus, SpeechOnlyLeavesOutThePauses) {
+    const auto grid = oris::test::samples() / "grid";
+    std::vector<ClipSpec> clips;
+    for (const char* c : {"s1_bbas3a", "s1_bgah3a", "s1_bwig2p"})
+        clips.push_back({grid / (std::string(c) + ".mpg"), grid / (std::string(c) + ".align"), std::nullopt, "s1"});
+    ResynthOptions o;
+    o.corpus.jobs = 2;
+    const auto starter = oris::test::samples() / "makehuman" / "starter_library.json";
+    o.corpus.build.base = BaseLibrary{library::read_library(starter), starter.string()};
+    o.corpus.build.fill_uncovered = true;
+    const auto face = test::rigged("makehuman");
+    const auto all = evaluate_resynthesis(face, clips, o);
+    o.speech_only = true;
+    const auto speech = evaluate_resynthesis(face, clips, o);
+    ASSERT_EQ(all.clips.size(), speech.clips.size());
+    for (std::size_t i = 0; i < all.clips.size(); ++i) {
+        const auto &a = all.clips[i], &s = speech.clips[i];
+        EXPECT_LT(s.frames, a.frames) << a.clip;
+        EXPECT_GT(3 * s.frames, a.frames) << a.clip;
+        ASSERT_TRUE(s.built.openness_r) << a.clip;
+        EXPECT_NE(*s.built.openness_r, *a.built.openness_r) << a.clip;
+    }
+}
+
 }  // namespace
 }  // namespace oris::author

@@ -120,10 +120,12 @@ void BM_BatchDecodeOnly(benchmark::State& state) {
     state.counters["cpu_ms_per_frame"] = 1e3 * (process_cpu_s() - cpu0) / static_cast<double>(std::max<std::int64_t>(frames, 1));
 }
 
-// The whole batch in one process, --jobs N.
-void BM_BatchBuild(benchmark::State& state) {
+// The whole batch in one process, --jobs N; with `redetect_every`, the detector confirms the
+// tracked face every that many frames (BM_BatchBuild25: the former default, 25).
+void batch_build(benchmark::State& state, int redetect_every) {
     const auto clips = aligned_clips();
-    const auto opt = options(static_cast<int>(state.range(0)));
+    auto opt = options(static_cast<int>(state.range(0)));
+    opt.capture.redetect_every = redetect_every;
     (void)face();
     std::int64_t frames = 0;
     double capture_s = 0, total_s = 0;
@@ -140,10 +142,14 @@ void BM_BatchBuild(benchmark::State& state) {
     state.counters["capture_cpu_share"] = total_s > 0 ? capture_s / (total_s * static_cast<double>(state.range(0))) : 0;
 }
 
+void BM_BatchBuild(benchmark::State& state) { batch_build(state, oris::capture::kDefaultRedetectEvery); }
+void BM_BatchBuild25(benchmark::State& state) { batch_build(state, 25); }
+
 }  // namespace
 
 BENCHMARK(BM_OneClip)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BatchDecodeOnly)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_BatchBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BatchBuild25)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK_MAIN();

@@ -124,6 +124,13 @@ std::optional<double> best_lagged_pearson(const std::vector<double>& a, const st
     return best;
 }
 
+ResynthLibrary parse_resynth_library(const std::string& text) {
+    if (text == "others") return ResynthLibrary::Others;
+    if (text == "all") return ResynthLibrary::All;
+    if (text == "own") return ResynthLibrary::Own;
+    throw InvalidInput("--library-from: '" + text + "': expected others, all or own");
+}
+
 ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                                    const std::vector<ClipSpec>& clips,
                                    const ResynthOptions& options) {
@@ -151,7 +158,7 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
         std::vector<fit::VisemeTargets> parts;
         std::vector<std::string> names;
         for (std::size_t j : usable)
-            if (j != i) {
+            if (options.library == ResynthLibrary::All || (j == i) == (options.library == ResynthLibrary::Own)) {
                 parts.push_back(*all.clips[j].targets);
                 names.push_back(all.clips[j].record.clip);
             }

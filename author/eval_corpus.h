@@ -38,9 +38,19 @@ struct ResynthClip {
     std::string status;   //!< "used" or why the clip was left out
 };
 
+//! Which clips each clip's library is built from. `Others` is the evaluation (leave one clip
+//! out); `All` (the clip's own key postures pooled with the others') and `Own` (only the clip's
+//! own, the rest filled) are diagnostics: how far the library's content, rather than the phone
+//! timings and the animation, limits the agreement. `Own` is the best a library of the talker
+//! can do for that clip with its timings.
+enum class ResynthLibrary { Others, All, Own };
+//! "others", "all", "own". \throw oris::InvalidInput otherwise.
+ResynthLibrary parse_resynth_library(const std::string& text);
+
 struct ResynthOptions {
     CorpusOptions corpus;  //!< corpus.build.base: the starter (compared, and for filling)
     int max_lag = 2;       //!< frames
+    ResynthLibrary library = ResynthLibrary::Others;
     //! Compare only the frames inside the speech (from the first non-silence phone's start to the
     //! last one's end): in the pauses the rig rests whatever the talker does (a breath with the
     //! lips apart, a smile), which no phone timing carries.

@@ -37,6 +37,7 @@ struct ResynthOpts {
     std::vector<std::string> clips;
     int jobs = 1, max_lag = 2;
     bool speech_only = false;
+    std::string library_from = "others";
 };
 
 void add_resynth(CLI::App& eval, Report& report) {
@@ -50,6 +51,10 @@ void add_resynth(CLI::App& eval, Report& report) {
         ->check(CLI::ExistingFile);
     cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
     cmd->add_option("--max-lag", o->max_lag, "best r within +-this many frames")->capture_default_str()->check(CLI::Range(0, 25));
+    cmd->add_option("--library-from", o->library_from,
+                    "each clip's library from: others (leave one out, the evaluation), all (with its own key "
+                    "postures: a diagnostic), own (only its own, the rest filled: the talker's best case)")
+        ->capture_default_str()->check(CLI::IsMember({"others", "all", "own"}));
     cmd->add_flag("--speech-only", o->speech_only,
                   "compare only the frames from the first phone's start to the last one's end (not the pauses)");
     cmd->callback([o, &report] {
@@ -66,10 +71,12 @@ void add_resynth(CLI::App& eval, Report& report) {
         opt.corpus.build.fill_uncovered = true;
         opt.max_lag = o->max_lag;
         opt.speech_only = o->speech_only;
+        opt.library = author::parse_resynth_library(o->library_from);
         const auto r = author::evaluate_resynthesis(face, clips, opt);
         report.lines.push_back("leave-one-clip-out resynthesis on " + face.rig.id + " (Pearson r with the tracked lips; "
                                "lag = best within +-" + std::to_string(o->max_lag) + " frames" +
-                               (o->speech_only ? "; speech frames only" : "") + ")");
+                               (o->speech_only ? "; speech frames only" : "") +
+                               (o->library_from != "others" ? "; library from " + o->library_from + " clips" : "") + ")");
         report.lines.push_back("clip                        built: open  lag  width lag | starter: open  lag  width lag");
         ordered_json rows = ordered_json::array();
         for (const auto& c : r.clips) {
@@ -89,7 +96,7 @@ void add_resynth(CLI::App& eval, Report& report) {
         mean.resize(28, ' ');
         report.lines.push_back(mean + score_text(r.mean_built) + " |        " + score_text(r.mean_starter));
         report.summary = {{"command", "eval resynth"}, {"rig", face.rig.id}, {"starter", starter},
-                          {"max_lag", o->max_lag}, {"speech_only", o->speech_only}, {"clips", rows}, {"mean_built", score_json(r.mean_built)},
+                          {"max_lag", o->max_lag}, {"speech_only", o->speech_only}, {"library_from", o->library_from}, {"clips", rows}, {"mean_built", score_json(r.mean_built)},
                           {"mean_starter", score_json(r.mean_starter)}};
     });
 }

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "author/eval_corpus.h"
+#include "rig/vocab/errors.h"
 #include "author_support.h"
 
 namespace oris::author {
@@ -58,7 +59,7 @@ TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
 // --speech-only: the pauses are left out of the comparison. GRID's 3-s clips start and end in
 // silence ("sil" in their .align: s1_bbas3a speaks from 0.98 s to 2.26 s), so fewer frames are
 // compared: 30-35 of 75 on these three.
-TEST(EvalCorpus, SpeechOnlyLeavesOutThePauses) {
+TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
     const auto grid = oris::test::samples() / "grid";
     std::vector<ClipSpec> clips;
     for (const char* c : {"s1_bbas3a", "s1_bgah3a", "s1_bwig2p"})
@@ -80,6 +81,21 @@ TEST(EvalCorpus, SpeechOnlyLeavesOutThePauses) {
         ASSERT_TRUE(s.built.openness_r) << a.clip;
         EXPECT_NE(*s.built.openness_r, *a.built.openness_r) << a.clip;
     }
+    // --library-from own: each clip's library from its own key postures alone (the diagnostic):
+    // another library than leave-one-out's, the same starter beside it.
+    o.speech_only = false;
+    o.library = ResynthLibrary::Own;
+    const auto own = evaluate_resynthesis(face, clips, o);
+    ASSERT_EQ(own.clips.size(), all.clips.size());
+    for (std::size_t i = 0; i < all.clips.size(); ++i) {
+        ASSERT_TRUE(own.clips[i].built.openness_r && all.clips[i].built.openness_r);
+        EXPECT_NE(*own.clips[i].built.openness_r, *all.clips[i].built.openness_r) << all.clips[i].clip;
+        EXPECT_EQ(*own.clips[i].starter.openness_r, *all.clips[i].starter.openness_r) << all.clips[i].clip;
+    }
+    EXPECT_EQ(parse_resynth_library("own"), ResynthLibrary::Own);
+    EXPECT_EQ(parse_resynth_library("others"), ResynthLibrary::Others);
+    EXPECT_EQ(parse_resynth_library("all"), ResynthLibrary::All);
+    EXPECT_THROW(parse_resynth_library("mine"), oris::InvalidInput);
 }
 
 }  // namespace

@@ -97,6 +97,18 @@ struct RawFrame {
     std::optional<HeadPose> pose;
 };
 
+// The earlier frames the tracker found by tracking backward from a face its search found
+// (offsets counted back from frame `at`).
+void backfill(std::vector<RawFrame>& raw, detail::FaceTracker& tracker, std::size_t at) {
+    for (const auto& [back, t] : tracker.take_backfill()) {
+        if (back < 0 || static_cast<std::size_t>(back) > at) continue;
+        RawFrame& f = raw[at - static_cast<std::size_t>(back)];
+        f.valid = t.found;
+        f.confidence = t.confidence;
+        f.points = t.points;
+    }
+}
+
 double median(std::vector<double> v) {
     if (v.empty()) return 0.0;
     const auto mid = v.begin() + static_cast<long>(v.size() / 2);
@@ -232,6 +244,7 @@ void CaptureOptions::validate() const {
     if (!(smooth_min_cutoff_hz > 0)) bad("smooth_min_cutoff_hz", smooth_min_cutoff_hz, "expected > 0");
     if (!(smooth_beta >= 0)) bad("smooth_beta", smooth_beta, "expected >= 0");
     if (redetect_every < 1) bad("redetect_every", redetect_every, "expected >= 1");
+    if (search_every < 1) bad("search_every", search_every, "expected >= 1");
     if (!(min_appearance >= 0 && min_appearance <= 1)) bad("min_appearance", min_appearance, "expected 0..1");
     if (neutral_frames < 1) bad("neutral_frames", neutral_frames, "expected >= 1");
     if (!(colour_tolerance_deg > 0 && colour_tolerance_deg <= 90))
@@ -290,7 +303,8 @@ Capturer::Capturer(CaptureOptions options) : impl_(std::make_unique<Impl>()) {
     impl_->options = std::move(options);
     if (!impl_->options.lip_colour)
         impl_->tracker.emplace(impl_->options.model,
-                               detail::TrackerSettings{impl_->options.redetect_every, impl_->options.min_appearance});
+                               detail::TrackerSettings{impl_->options.redetect_every, impl_->options.min_appearance,
+                                                       impl_->options.refine_lips.any() ? 1 : impl_->options.search_every});
 }
 
 Capturer::~Capturer() = default;
@@ -358,6 +372,7 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
                 ++unrefined_grey;  // refinement needs colour
         }
         raw.push_back(r);
+        if (tracker) backfill(raw, *tracker, raw.size() - 1);
         if (side) {
             std::optional<detail::ProfileLips> lips;
             if (side->cap.read(side_img) && !side_img.empty()) {
@@ -368,6 +383,10 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
             side_lips.push_back(lips);
         }
         if (progress) progress(static_cast<int>(raw.size()), total);
+    }
+    if (tracker && !raw.empty()) {
+        tracker->finish();
+        backfill(raw, *tracker, raw.size() - 1);
     }
     check_complete(v, static_cast<int>(raw.size()), video, "video");
     if (side) {

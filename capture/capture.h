@@ -48,6 +48,14 @@ inline constexpr double kDefaultEyeCornerDistanceMm = 90.0;
 //! confirmations of a 3-s clip were a fifth of capture's time.
 inline constexpr int kDefaultRedetectEvery = 250;
 
+//! While no face is found (the clip's start, a cut-away, undecodable frames), the full-frame
+//! detector searches every this many frames, not every frame; when it finds the face, the frames
+//! skipped since its last search are tracked backward from it, so a face that comes back is
+//! measured from the frame it came back on as before (`ctest -R FaceLeaves`). A full-frame search
+//! costs as much as 50 tracked frames (GRID, 360x288); s1_pbwx1s starts with 12 undecodable grey
+//! frames, which were 13 of the 22 detections of the bundled batch.
+inline constexpr int kDefaultSearchEvery = 4;
+
 //! The dlib model from Debian's libdlib-data. Its training data (iBUG 300-W) restricts
 //! commercial use.
 inline constexpr const char* kDefaultModelPath =
@@ -105,6 +113,9 @@ struct CaptureOptions {
     double smooth_min_cutoff_hz = 4.0;  //!< cut-off when still, Hz (> 0)
     double smooth_beta = 20.0;        //!< cut-off rise, Hz per face scale per second of speed
     int redetect_every = kDefaultRedetectEvery;  //!< confirm with the detector every N frames (>= 1)
+    //! While no face is found, search every N frames (>= 1; kDefaultSearchEvery). With
+    //! refine_lips the search runs on every frame (refinement needs the colour frame).
+    int search_every = kDefaultSearchEvery;
     double min_appearance = 0.55;     //!< patch correlation below this: face lost (0..1)
     int neutral_frames = 5;           //!< valid frames averaged as neutral (>= 1)
     //! Which frames are neutral (NeutralChoice).

@@ -31,7 +31,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         std::string transcript, transcript_kind = "auto", dictionary = speech::kDefaultDictionaryPath, targets;
         double mm_per_px = 0, profile_mm_per_px = 0, eye_mm = capture::kDefaultEyeCornerDistanceMm;
         double colour_tolerance = 20.0, smooth_cutoff = 0, smooth_beta = -1;
-        int redetect_every = capture::kDefaultRedetectEvery, neutral_frames = 5;
+        int redetect_every = capture::kDefaultRedetectEvery, search_every = capture::kDefaultSearchEvery, neutral_frames = 5;
         bool neutral_closed = false;
         std::string neutral = capture::to_string(capture::CaptureOptions{}.neutral);
         std::string refine_lips = capture::to_string(capture::CaptureOptions{}.refine_lips);
@@ -60,6 +60,9 @@ void add_capture_command(CLI::App& app, Report& report) {
     cmd->add_option("--dictionary", o->dictionary, "CMU pronouncing dictionary for word transcripts")->capture_default_str();
     cmd->add_option("--targets", o->targets, "write per-phone key postures (targets.json; needs --transcript)");
     cmd->add_option("--redetect-every", o->redetect_every, "confirm the tracked face with the detector every N frames")
+        ->capture_default_str()->check(CLI::Range(1, 100000));
+    cmd->add_option("--search-every", o->search_every,
+                    "while no face is found, search every N frames (the skipped ones are tracked back from a find)")
         ->capture_default_str()->check(CLI::Range(1, 100000));
     cmd->add_option("--neutral", o->neutral,
                     "neutral frames: closed (the run of frames with the lips least open) or first-frames")
@@ -97,6 +100,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         if (o->smooth_cutoff > 0) opt.smooth_min_cutoff_hz = o->smooth_cutoff;
         if (o->smooth_beta >= 0) opt.smooth_beta = o->smooth_beta;
         opt.redetect_every = o->redetect_every;
+        opt.search_every = o->search_every;
         opt.neutral_frames = o->neutral_frames;
         opt.neutral = o->neutral_closed ? capture::NeutralChoice::Closed : capture::parse_neutral_choice(o->neutral);
         opt.refine_lips = capture::parse_lip_refinement(o->refine_lips);

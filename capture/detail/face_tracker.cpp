@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <optional>
+#include <utility>
 
 #include <dlib/geometry/rectangle.h>
 #include <opencv2/imgproc.hpp>
@@ -57,6 +58,9 @@ struct FaceTracker::Impl {
     std::optional<Landmarks68> previous;
     BoxModel box;
     cv::Mat reference;  // appearance patch of the last detection
+    std::vector<cv::Mat> skipped;  // frames the search skipped since its last failure, in order
+    int skip = 0;                  // frames the search still skips
+    std::vector<std::pair<int, TrackResult>> backfill;
     int since_detection = 0;
     int detector_runs = 0;
     int lost = 0;
@@ -145,7 +149,49 @@ struct FaceTracker::Impl {
         return out;
     }
 
+    // The skipped frames, tracked backward from `later` (the landmarks of the frame after the
+    // last of them) while the appearance check holds; offsets counted from `base`.
+    void track_back(Landmarks68 later, int base) {
+        for (std::size_t n = skipped.size(); n-- > 0;) {
+            const cv::Mat& g = skipped[n];
+            const Landmarks68 p = predict(g, predicted_box(later));
+            const double score = eyes_inside(p, g) ? ncc(patch(g, p), reference) : 0.0;
+            if (score < settings.min_appearance) break;
+            TrackResult r;
+            r.found = true;
+            r.confidence = std::clamp(score, 0.0, 1.0);
+            r.points = p;
+            backfill.emplace_back(base + static_cast<int>(skipped.size() - n), r);
+            later = p;
+        }
+        skipped.clear();
+    }
+
+    // The full-frame search on `grey`; on a miss the next search_every - 1 frames are skipped.
+    TrackResult search(const cv::Mat& grey, int base) {
+        if (auto r = detect(grey, std::nullopt)) {
+            TrackResult out = from_detection(grey, *r);
+            if (!eyes_inside(out.points, grey)) {  // a half-visible face cannot be measured
+                previous.reset();
+                skipped.clear();
+                skip = settings.search_every - 1;
+                return {};
+            }
+            track_back(out.points, base);
+            return out;
+        }
+        skipped.clear();
+        skip = settings.search_every - 1;
+        return {};
+    }
+
     TrackResult track(const cv::Mat& grey) {
+        backfill.clear();
+        if (!previous && skip > 0) {  // searching for a face, and this frame is skipped
+            --skip;
+            skipped.push_back(grey.clone());
+            return {};
+        }
         if (previous) {
             const dlib::rectangle guess = predicted_box(*previous);
             if (++since_detection >= settings.redetect_every) {
@@ -165,15 +211,20 @@ struct FaceTracker::Impl {
             ++lost;
             previous.reset();
         }
-        if (auto r = detect(grey, std::nullopt)) {
-            TrackResult out = from_detection(grey, *r);
-            if (!eyes_inside(out.points, grey)) {  // a half-visible face cannot be measured
-                previous.reset();
-                return {};
-            }
-            return out;
-        }
-        return {};
+        return search(grey, 0);
+    }
+
+    void finish() {
+        backfill.clear();
+        if (previous || skipped.empty()) return;
+        // The last skipped frame is searched; the ones before it are tracked back from it.
+        const cv::Mat last = skipped.back();
+        skipped.pop_back();
+        skip = 0;
+        const TrackResult r = search(last, 0);
+        skipped.clear();
+        if (r.found) backfill.insert(backfill.begin(), {0, r});
+        previous.reset();
     }
 };
 
@@ -186,7 +237,14 @@ FaceTracker::FaceTracker(const std::filesystem::path& model, const TrackerSettin
 FaceTracker::~FaceTracker() = default;
 
 TrackResult FaceTracker::track(const cv::Mat& grey) { return impl_->track(grey); }
-void FaceTracker::reset() { impl_->previous.reset(); }
+void FaceTracker::reset() {
+    impl_->previous.reset();
+    impl_->skipped.clear();
+    impl_->skip = 0;
+    impl_->backfill.clear();
+}
+std::vector<std::pair<int, TrackResult>> FaceTracker::take_backfill() { return std::exchange(impl_->backfill, {}); }
+void FaceTracker::finish() { impl_->finish(); }
 int FaceTracker::detector_runs() const { return impl_->detector_runs; }
 int FaceTracker::lost_count() const { return impl_->lost; }
 

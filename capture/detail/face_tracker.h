@@ -5,6 +5,8 @@
 #include <array>
 #include <filesystem>
 #include <memory>
+#include <utility>
+#include <vector>
 
 #include <glm/glm.hpp>
 #include <opencv2/core.hpp>
@@ -16,6 +18,10 @@ using Landmarks68 = std::array<glm::dvec2, 68>;  //!< image pixels, x right, y d
 struct TrackerSettings {
     int redetect_every = 250;     //!< confirm with the detector every N tracked frames
     double min_appearance = 0.55; //!< patch correlation below this: the face is lost
+    //! While no face is found, the full-frame detector runs on every Nth frame only; when it finds
+    //! the face, the frames skipped since the last search are tracked backward from it (they come
+    //! back from take_backfill()). 1: search every frame.
+    int search_every = 4;
 };
 
 struct TrackResult {
@@ -37,8 +43,17 @@ public:
     FaceTracker(const FaceTracker&) = delete;
     FaceTracker& operator=(const FaceTracker&) = delete;
 
-    //! One 8-bit grey frame. Frames must come in order.
+    //! One 8-bit grey frame. Frames must come in order. A frame skipped by the search (see
+    //! TrackerSettings::search_every) is returned not found, and may be found later by
+    //! take_backfill().
     TrackResult track(const cv::Mat& grey);
+    //! The earlier frames found, after the last track() or finish(), by tracking backward from a
+    //! face the search found: (how many frames before that call's frame, result), nearest first.
+    //! For finish(), 0 is the last frame given.
+    std::vector<std::pair<int, TrackResult>> take_backfill();
+    //! At the end of the frames: searches the last skipped frame, if any, and tracks backward
+    //! from it (results by take_backfill()).
+    void finish();
     //! Forget the face (next frame runs the full detector).
     void reset();
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -24,17 +25,18 @@ namespace fs = std::filesystem;
 constexpr int kGoneFrom = 25, kGoneTo = 50;  // one second at 25 fps
 constexpr int kShiftPx = 340;                // the 360-pixel-wide frame moves off its face
 
-// Re-encodes swwp2s with the face moved out of the picture for a second (MJPEG AVI, lossless
-// enough that tracking the rest is unaffected).
-fs::path make_leaving_clip(const fs::path& dir) {
+// Re-encodes swwp2s with the face moved out of the picture for frames [from, to) (MJPEG AVI,
+// lossless enough that tracking the rest is unaffected).
+fs::path make_leaving_clip(const fs::path& dir, int from = kGoneFrom, int to = kGoneTo,
+                           const std::string& name = "leaving.avi") {
     cv::VideoCapture in((data() / "swwp2s.mpg").string(), cv::CAP_FFMPEG);
-    const auto out_path = dir / "leaving.avi";
+    const auto out_path = dir / name;
     cv::VideoWriter out(out_path.string(), cv::CAP_FFMPEG, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 25.0,
                         cv::Size(360, 288));
     if (!in.isOpened() || !out.isOpened()) throw std::runtime_error("cannot make the test clip");
     cv::Mat f;
     for (int i = 0; in.read(f); ++i) {
-        if (i >= kGoneFrom && i < kGoneTo) {
+        if (i >= from && i < to) {
             cv::Mat shifted(f.size(), f.type(), cv::Scalar(190, 160, 20));  // the backdrop's blue
             f(cv::Rect(0, 0, f.cols - kShiftPx, f.rows)).copyTo(shifted(cv::Rect(kShiftPx, 0, f.cols - kShiftPx, f.rows)));
             f = shifted;
@@ -72,6 +74,48 @@ TEST_F(WithModel, FaceLeavesTheFrameAndComesBack) {
     const auto back = read_lip_track(dir / "track.json");
     ASSERT_EQ(back.frames.size(), 75u);
     EXPECT_FALSE(back.frames[30].valid);
+}
+
+// While no face is found the detector searches every kDefaultSearchEvery frames and tracks the
+// skipped frames backward from a find: the same frames are valid as with a search on every frame,
+// their lips as close as tracking is to detection (TrackedLips in grid_test.cpp), and fewer
+// searches run. Also when the face comes back in the last frames, while the search is skipping.
+constexpr double kBackfillVsSearchMouthFs = 0.008;  // mean mouth-point distance, face scales
+
+TEST_F(WithModel, SearchEveryFewFramesFindsTheSameFrames) {
+    const auto dir = test::temp_dir("search_every");
+    struct Case {
+        fs::path clip;
+        int back;  // the first frame with the face again
+    };
+    const std::vector<Case> cases = {{make_leaving_clip(dir), kGoneTo},
+                                     {make_leaving_clip(dir, 30, 73, "back_at_the_end.avi"), 73}};
+    for (const auto& c : cases)
+        for (int every : {kDefaultSearchEvery, 7}) {
+            CaptureOptions each, sparse;
+            each.search_every = 1;
+            sparse.search_every = every;
+            CaptureStats se, ss;
+            const auto a = capture_video(c.clip, each, &se);
+            const auto b = capture_video(c.clip, sparse, &ss);
+            ASSERT_EQ(a.frames.size(), b.frames.size());
+            double d = 0;
+            int n = 0;
+            for (std::size_t i = 0; i < a.frames.size(); ++i) {
+                EXPECT_EQ(a.frames[i].valid, b.frames[i].valid) << c.clip << " frame " << i << ", every " << every;
+                if (!a.frames[i].valid || !b.frames[i].valid || static_cast<int>(i) < c.back) continue;
+                for (std::size_t k = 0; k < a.frames[i].mouth_px.size(); ++k)
+                    d += glm::length(a.frames[i].mouth_px[k] - b.frames[i].mouth_px[k]);
+                n += static_cast<int>(a.frames[i].mouth_px.size());
+            }
+            EXPECT_TRUE(b.frames[static_cast<std::size_t>(c.back)].valid) << c.clip << ": back on frame " << c.back;
+            ASSERT_GT(n, 0);
+            EXPECT_LE(d / n / a.face_scale_px, kBackfillVsSearchMouthFs) << c.clip << ", every " << every;
+            EXPECT_LT(ss.detector_runs, se.detector_runs) << c.clip << ", every " << every;
+            std::cout << "[ search   ] " << c.clip.filename().string() << " every " << every << ": "
+                      << ss.detector_runs << " detector runs (every frame: " << se.detector_runs
+                      << "), mouth points after the return " << d / n / a.face_scale_px << " face scales apart\n";
+        }
 }
 
 TEST(CaptureErrors, MissingAndUnreadableInputs) {

@@ -44,16 +44,17 @@ inline constexpr double kDefaultEyeCornerDistanceMm = 90.0;
 //! is found again by the full-frame detector at once, so the confirmation is only a safety net
 //! for long takes. It was every 25 frames; on the bundled GRID clips the tracked lips are as close
 //! to those of a detection on every frame without the confirmations as with them (`ctest -R
-//! TrackedLips`), and the detector costs as much as the landmark predictor per run: the two
-//! confirmations of a 3-s clip were a fifth of capture's time.
+//! TrackedLips`), and a confirmation near the face costs ~4.4 ms, ~25 runs of the landmark
+//! predictor: the two of a 3-s clip were about a sixth of its capture time (~9 of ~50 ms).
 inline constexpr int kDefaultRedetectEvery = 250;
 
 //! While no face is found (the clip's start, a cut-away, undecodable frames), the full-frame
 //! detector searches every this many frames, not every frame; when it finds the face, the frames
 //! skipped since its last search are tracked backward from it, so a face that comes back is
-//! measured from the frame it came back on as before (`ctest -R FaceLeaves`). A full-frame search
-//! costs as much as 50 tracked frames (GRID, 360x288); s1_pbwx1s starts with 12 undecodable grey
-//! frames, which were 13 of the 22 detections of the bundled batch.
+//! measured from the frame it came back on as before (`ctest -R FaceLeaves`, `-R SearchEvery`).
+//! A full-frame search costs as much as ~50 runs of the landmark predictor (GRID, 360x288:
+//! ~8 ms); s1_pbwx1s starts with 12 undecodable grey frames, which were 13 of the 22 detections
+//! of the bundled batch.
 inline constexpr int kDefaultSearchEvery = 4;
 
 //! The dlib model from Debian's libdlib-data. Its training data (iBUG 300-W) restricts

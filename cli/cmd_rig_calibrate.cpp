@@ -20,6 +20,7 @@ void add_rig_calibrate_command(CLI::App& app, Report& report) {
     struct Opts {
         std::string rig, shapes, map, out;
         double prior = fit::CalibrationOptions{}.prior_weight;
+        double magnitude = fit::CalibrationOptions{}.magnitude_weight;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--rig", o->rig, "rig file")->required()->check(CLI::ExistingFile);
@@ -33,6 +34,10 @@ void add_rig_calibrate_command(CLI::App& app, Report& report) {
     cmd->add_option("--prior", o->prior, "weight pulling each parameter toward the rig's value")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1e6));
+    cmd->add_option("--magnitude", o->magnitude,
+                    "weight per mm matching each held example's RMS landmark motion (0: positions only)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1e6));
     cmd->callback([o, &report] {
         const auto face = rig::load_rigged_face(o->rig);
         const auto map = o->map == "arkit" ? author::arkit_shape_map(face.rig) : author::read_shape_map(o->map, face.rig);
@@ -40,6 +45,7 @@ void add_rig_calibrate_command(CLI::App& app, Report& report) {
         author::add_combined_pairs(set, face.mesh.positions);
         fit::CalibrationOptions opt;
         opt.prior_weight = o->prior;
+        opt.magnitude_weight = o->magnitude;
         const auto cal = author::calibrate_on_shapes(face, set, map, opt);
         rig::Rig out = cal.rig;
         // The mesh path stays relative to the new rig file's folder.

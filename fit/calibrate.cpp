@@ -51,6 +51,34 @@ struct ExampleCost {
     }
 };
 
+// The muscle's motion magnitude against the example's (docs/model.md 6.6): the RMS landmark motion
+// of the held contractions over the landmarks the example moves by at least `moved_fraction` of its
+// largest landmark motion, minus the example's RMS motion there (the ratio oris eval scans reports,
+// docs/model.md 12.4). Positions alone give a muscle whose direction differs from its example a
+// smaller strength than the example's motion (least squares shrinks toward the projection).
+struct MagnitudeCost {
+    const LandmarkModel* model;
+    const CalibrationExample* ex;
+    std::vector<int> points;  // the moved landmarks
+    double target_rms = 0;    // the example's RMS motion over them (mm)
+    double weight = 0;
+    template <class T>
+    bool operator()(const T* th, T* r) const {
+        T c[kActuatorCount];
+        for (int i = 0; i < kActuatorCount; ++i) c[i] = T(ex->held[static_cast<std::size_t>(i)].value_or(0.0));
+        T sum(0);
+        for (int k : points) {
+            T p[3];
+            model->point(k, th, c, p);
+            const auto& rest = model->lm[static_cast<std::size_t>(k)].rest;
+            for (int a = 0; a < 3; ++a) sum += (p[a] - T(rest[a])) * (p[a] - T(rest[a]));
+        }
+        using std::sqrt;
+        r[0] = T(weight) * (sqrt(sum / T(static_cast<double>(points.size())) + T(1e-12)) - T(target_rms));
+        return true;
+    }
+};
+
 struct PriorCost {
     std::array<double, kThetaCount> centre{}, weight{};
     template <class T>
@@ -96,6 +124,9 @@ void CalibrationOptions::validate() const {
     check(other_weight, "other_weight");
     check(prior_weight, "prior_weight");
     check(regulariser, "regulariser");
+    check(magnitude_weight, "magnitude_weight");
+    if (!(moved_fraction > 0 && moved_fraction <= 1))
+        throw InvalidInput("calibration options: moved_fraction = " + general(moved_fraction) + ": expected 0 < f <= 1");
     if (max_iterations < 1 || max_iterations > 10000)
         throw InvalidInput("calibration options: max_iterations = " + std::to_string(max_iterations) +
                            ": expected 1..10000");
@@ -149,6 +180,30 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
             problem.AddResidualBlock(cost, nullptr, th.data(), ce.data());
             if (ex.free.empty()) {
                 problem.SetParameterBlockConstant(ce.data());
+                if (options.magnitude_weight > 0) {
+                    // Every contraction is held: the example is the muscles' full action, so their
+                    // motion should be as large as the example's.
+                    MagnitudeCost mc{&model, &ex, {}, 0.0, options.magnitude_weight};
+                    double largest = 0;
+                    for (int k : points)
+                        largest = std::max(largest, glm::length(ex.landmarks[static_cast<std::size_t>(k)] -
+                                                                model.lm[static_cast<std::size_t>(k)].rest));
+                    double ss = 0;
+                    for (int k : points) {
+                        const double d = glm::length(ex.landmarks[static_cast<std::size_t>(k)] -
+                                                     model.lm[static_cast<std::size_t>(k)].rest);
+                        if (largest > 0 && d >= options.moved_fraction * largest) {
+                            mc.points.push_back(k);
+                            ss += d * d;
+                        }
+                    }
+                    if (!mc.points.empty()) {
+                        mc.target_rms = std::sqrt(ss / static_cast<double>(mc.points.size()));
+                        problem.AddResidualBlock(
+                            new ceres::AutoDiffCostFunction<MagnitudeCost, 1, kThetaCount>(new MagnitudeCost(mc)),
+                            nullptr, th.data());
+                    }
+                }
             } else {
                 problem.AddResidualBlock(
                     new ceres::AutoDiffCostFunction<detail::RegulariserCost, kActuatorCount, kActuatorCount>(

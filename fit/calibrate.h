@@ -5,7 +5,8 @@
 //! with the contractions that make it: some held (a full ARKit target is its muscle at full
 //! contraction), some free within their clamp range. One Ceres problem solves the rig's parameters
 //! and every example's free contractions together, so that each example's landmarks are reproduced
-//! as closely as the rig allows, with priors pulling every parameter toward its placed value:
+//! as closely as the rig allows, each example made only of held contractions moves its landmarks as
+//! far as the example does (RMS), and priors pull every parameter toward its placed value:
 //!   - a gain scale per actuator: the 24 linear muscles' k, the sphincter's drawstring k_in (id 1)
 //!     and the jaw's largest angle (id 0);
 //!   - the sphincter's protrusion k_pr (a scale) and plateau rho_p;
@@ -55,6 +56,11 @@ struct CalibrationOptions {
     //! weight; per face scale of narrowing.
     double prior_weight = 0.05;
     double regulariser = 1e-3;  //!< free contractions pulled gently toward 0
+    //! Per mm of difference between the RMS landmark motion of an example whose contractions are
+    //! all held and the example's own RMS motion, over the landmarks the example moves by at least
+    //! `moved_fraction` of its largest motion (docs/model.md 6.6; 0: positions only).
+    double magnitude_weight = 3.0;
+    double moved_fraction = 0.25;  //!< the same fraction oris eval scans uses (docs/model.md 12.4)
     int max_iterations = 200;
     //! \throw oris::InvalidInput naming the field.
     void validate() const;

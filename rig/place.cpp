@@ -61,24 +61,28 @@ const TemplateMuscle kTemplate[] = {
     {"frontalis_outer", {-3.095, 3.970, 7.895}, {-3.639, 5.648, 5.945}, 0.1, 3.5, 45, 2.5, 0, 0, LipSide::Upper},
     {"corrugator", {-1.170, 4.658, 7.356}, {0.000, 3.262, 8.208}, 0.5, 3.0, 45, 3.0, 0, 0, LipSide::Upper},
     {"secondary_frontalis", {-0.584, 3.052, 8.055}, {-0.991, 4.862, 8.093}, 0.1, 4.8, 45, 1.0, 0, 0, LipSide::Upper},
-    {"mentalis", {-0.50, -4.90, 8.35}, {-0.35, -3.90, 8.50}, -1, 0, 30, 0, 1.4, 0.03, LipSide::Lower},
+    // The mentalis raises the chin skin and pushes the lower lip up (AU 17). A pulling muscle from
+    // its bony origin (behind the lower lip) would move the lip back, so its attachment is the point
+    // the lower lip rises toward, above the lip line (the upper lip is trimmed off by the lower side),
+    // and it inserts below the lower lip's border: the lower lip and the chin move up together.
+    {"mentalis", {-0.35, -3.05, 8.90}, {-0.30, -1.50, 9.00}, -1, 0, 60, 0, 6.0, 0.03, LipSide::Lower},
 };
 // The default template's gains, in units of the face scale, calibrated on the ICT Face Model's
 // light-stage shapes with the ARKit map (`oris rig calibrate`, docs/model.md 6.6; samples/ict).
 // In kTemplate order; 0 = no matching shape, the gain stays Waters' (capped) or the design value.
 constexpr double kCalibratedGainFaceScale[] = {
-    0.1279,  // risorius (mouthStretch)
-    0.0586,  // depressor labii (mouthLowerDown)
-    0.0724,  // levator labii superioris (mouthUpperUp)
-    0.1722,  // zygomatic major (mouthSmile)
-    0.0361,  // triangularis (mouthFrown)
-    0.1848,  // LLSAN (noseSneer)
-    0.0613,  // frontalis inner (browInnerUp)
+    0.1404,  // risorius (mouthStretch)
+    0.0657,  // depressor labii (mouthLowerDown)
+    0.0745,  // levator labii superioris (mouthUpperUp)
+    0.1843,  // zygomatic major (mouthSmile)
+    0.0451,  // triangularis (mouthFrown)
+    0.1739,  // LLSAN (noseSneer)
+    0.1030,  // frontalis inner (browInnerUp)
     0.0,     // frontalis middle: no matching shape
-    0.0917,  // frontalis outer (browOuterUp)
-    0.0542,  // corrugator (browDown)
+    0.1285,  // frontalis outer (browOuterUp)
+    0.1046,  // corrugator (browDown)
     0.0,     // secondary frontalis: no matching shape
-    0.1060,  // mentalis (mouthShrugLower)
+    0.0632,  // mentalis (mouthShrugLower)
 };
 static_assert(std::size(kCalibratedGainFaceScale) == std::size(kTemplate));
 // Waters' gains at c = clampv are large for some muscles (up to 0.28 s for the angular
@@ -90,8 +94,8 @@ constexpr dvec3 kWatersJawPivot{0.0, -1.0, 2.0};
 // The sphincter's and jaw's template values in face-scale units (docs/model.md 3, 4).
 // Calibrated like the gains (docs/model.md 6.6); before calibration: k_in 1, k_pr 0.07 s, no
 // plateau, kappa 1/2 (the label), no narrowing, 20 degrees.
-constexpr double kSphincterDrawGain = 0.1389;
-constexpr double kSphincterProtrusionFaceScale = 0.1004;
+constexpr double kSphincterDrawGain = 0.1421;
+constexpr double kSphincterProtrusionFaceScale = 0.1019;
 constexpr double kSphincterPlateau = 0.844;
 constexpr double kJawCornerWeight = 0.604;
 constexpr double kJawNarrowingFaceScale = 0.0190;

@@ -23,7 +23,7 @@ struct PlaceOptions {
     //! Closed edge loop of ORIGINAL vertex ids along the lip contact (the --lip-line file);
     //! otherwise the line is traced through the inner-lip landmarks 60-67.
     std::optional<std::vector<int>> lip_line;
-    double jaw_max_angle_deg = 22.37;  //!< calibrated on the ICT scans (docs/model.md 6.6)
+    double jaw_max_angle_deg = 22.41;  //!< calibrated on the ICT scans (docs/model.md 6.6)
     //! Names the landmarks in messages: the landmark file's path.
     std::string landmarks_name = "landmarks";
 };

@@ -14,8 +14,10 @@ namespace {
 using oris::test::face;
 
 // The solver's landmark model and the posed mesh agree closely; a rig's own pose fits back to
-// within this on every dimension (mm).
-constexpr double kOwnPoseMm = 0.05;
+// within this on every dimension (mm). Not 0: the regulariser's bias where muscles move the seven
+// brow dimensions nearly alike (on MediaPipe frontalis outer 0.6 comes back as 0.56 with a little
+// frontalis middle and corrugator, 0.052 mm off, since the calibrated brow gains of issue 11).
+constexpr double kOwnPoseMm = 0.1;
 constexpr double kExactMm = 1e-9;
 
 class FitShapeTest : public ::testing::TestWithParam<std::string> {};

@@ -70,6 +70,7 @@ void add_rig_calibrate_command(CLI::App& app, Report& report) {
                           {"gain_scale", scales},
                           {"protrusion_scale", adj.protrusion_scale},
                           {"plateau", adj.plateau},
+                          {"protrusion_tilt", adj.protrusion_tilt},
                           {"corner_weight", adj.corner_weight},
                           {"narrowing_mm", adj.narrowing_mm},
                           {"shapes", shapes}};
@@ -79,7 +80,8 @@ void add_rig_calibrate_command(CLI::App& app, Report& report) {
         report.lines.push_back("  jaw angle x" + fixed(adj.gain_scale[kJawId], 3) + ", corner weight " +
                                fixed(adj.corner_weight, 3) + ", narrowing " + fixed(adj.narrowing_mm, 2) +
                                " mm; sphincter draw x" + fixed(adj.gain_scale[kOrbicularisOrisId], 3) +
-                               ", protrusion x" + fixed(adj.protrusion_scale, 3) + ", plateau " + fixed(adj.plateau, 3));
+                               ", protrusion x" + fixed(adj.protrusion_scale, 3) + ", plateau " + fixed(adj.plateau, 3) +
+                               ", tilt " + fixed(adj.protrusion_tilt, 3));
         std::string gains = "  gains:";
         for (int i = kFirstLinearId; i < kActuatorCount; ++i)
             gains += " " + std::string(kActuatorNames[static_cast<std::size_t>(i)]) + " x" +

@@ -28,6 +28,7 @@ using detail::kNarrowing;
 using detail::kPlateau;
 using detail::kProtrusion;
 using detail::kThetaCount;
+using detail::kTilt;
 using detail::LandmarkModel;
 
 struct ExampleCost {
@@ -111,6 +112,7 @@ RigAdjustment RigAdjustment::of(const rig::Rig& rig) {
     a.plateau = rig.orbicularis.plateau;
     a.corner_weight = rig.jaw.corner_weight;
     a.narrowing_mm = rig.jaw.narrowing_mm;
+    a.protrusion_tilt = rig.orbicularis.protrusion_tilt;
     return a;
 }
 
@@ -148,6 +150,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
     start[kPlateau] = rig.orbicularis.plateau > 0 ? rig.orbicularis.plateau : kStartPlateau;
     start[kCorner] = rig.jaw.corner_weight;
     start[kNarrowing] = rig.jaw.narrowing_mm;
+    start[kTilt] = rig.orbicularis.protrusion_tilt;
 
     // One solve from a starting plateau. The plateau weight is flat inside rho_p, so a landmark
     // inside it gives no gradient: the solve is repeated from several plateaus and the lowest
@@ -247,6 +250,8 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
         problem.SetParameterUpperBound(th.data(), kCorner, 1.0);
         problem.SetParameterLowerBound(th.data(), kNarrowing, 0.0);
         problem.SetParameterUpperBound(th.data(), kNarrowing, 0.15 * rig.face_scale_mm);
+        problem.SetParameterLowerBound(th.data(), kTilt, -rig::kMaxProtrusionTilt);
+        problem.SetParameterUpperBound(th.data(), kTilt, rig::kMaxProtrusionTilt);
 
         const ceres::Solver::Options so = detail::tight_solver_options(options.max_iterations);
         ceres::Solve(so, &problem, &summary);
@@ -285,6 +290,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
     out.adjustment.plateau = th[kPlateau];
     out.adjustment.corner_weight = th[kCorner];
     out.adjustment.narrowing_mm = th[kNarrowing];
+    out.adjustment.protrusion_tilt = th[kTilt];
     for (std::size_t e = 0; e < examples.size(); ++e) {
         Activations a;
         a.c = c[e];
@@ -301,6 +307,7 @@ rig::Rig adjusted_rig(const rig::Rig& in, const rig::Mesh& rest, const RigAdjust
     r.orbicularis.draw_gain *= adj.gain_scale[kOrbicularisOrisId];
     r.orbicularis.protrusion_mm *= adj.protrusion_scale;
     r.orbicularis.plateau = adj.plateau;
+    r.orbicularis.protrusion_tilt = adj.protrusion_tilt;
     r.jaw.max_angle_deg *= adj.gain_scale[kJawId];
     r.jaw.clamp[0] = std::max(-1.0, r.jaw.clamp[0] / adj.gain_scale[kJawId]);  // the same closing angle
     r.jaw.corner_weight = adj.corner_weight;

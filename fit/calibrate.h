@@ -9,7 +9,7 @@
 //! far as the example does (RMS), and priors pull every parameter toward its placed value:
 //!   - a gain scale per actuator: the 24 linear muscles' k, the sphincter's drawstring k_in (id 1)
 //!     and the jaw's largest angle (id 0);
-//!   - the sphincter's protrusion k_pr (a scale) and plateau rho_p;
+//!   - the sphincter's protrusion k_pr (a scale), plateau rho_p and protrusion tilt beta;
 //!   - the jaw's corner weight kappa and narrowing k_n (mm).
 //! Directions, zones, attachments and insertions are kept, so Table 1 directions hold. Each scale
 //! is bounded so the rig stays valid (gain * hi < 0.64 Rs, k_in * hi <= 1, jaw angle <= 45 deg).
@@ -36,6 +36,7 @@ struct RigAdjustment {
     double plateau = 0;
     double corner_weight = 0.5;
     double narrowing_mm = 0;
+    double protrusion_tilt = 0;
     //! The identity adjustment of `rig` (scales 1, its own plateau, corner weight and narrowing).
     static RigAdjustment of(const rig::Rig& rig);
 };

@@ -54,6 +54,7 @@ LandmarkModel build_landmark_model(const rig::Deformer& d, double mouth_weight, 
             if (rho2 < 1) {
                 L.in_sphincter = true;
                 L.rho = std::sqrt(rho2);
+                L.height = nq.y;
                 const double r = std::sqrt(q.x * q.x + q.y * q.y);
                 const double S = smoothstep(oo.shield_mm, 1.2 * oo.shield_mm, r);
                 L.draw_dir = -S * (q.x * rig.frame.x + q.y * rig.frame.y);
@@ -81,6 +82,7 @@ std::array<double, kThetaCount> identity_parameters(const rig::Rig& rig) {
     th[kPlateau] = rig.orbicularis.plateau;
     th[kCorner] = rig.jaw.corner_weight;
     th[kNarrowing] = rig.jaw.narrowing_mm;
+    th[kTilt] = rig.orbicularis.protrusion_tilt;
     return th;
 }
 

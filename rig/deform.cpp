@@ -58,7 +58,7 @@ glm::dvec3 sphincter_displacement(const Sphincter& oo, const Frame& frame, const
     const double r = std::sqrt(q.x * q.x + q.y * q.y);
     const double S = smoothstep(oo.shield_mm, 1.2 * oo.shield_mm, r);  // shield: 0 for r <= b
     const glm::dvec3 draw = -oo.draw_gain * w * S * (q.x * frame.x + q.y * frame.y);
-    const glm::dvec3 pucker = oo.protrusion_mm * w * frame.z;
+    const glm::dvec3 pucker = oo.protrusion_mm * w * (1 + oo.protrusion_tilt * q.y / oo.semi_axes.y) * frame.z;
     return draw + pucker;
 }
 

@@ -94,10 +94,11 @@ constexpr dvec3 kWatersJawPivot{0.0, -1.0, 2.0};
 // The sphincter's and jaw's template values in face-scale units (docs/model.md 3, 4).
 // Calibrated like the gains (docs/model.md 6.6); before calibration: k_in 1, k_pr 0.07 s, no
 // plateau, kappa 1/2 (the label), no narrowing, 20 degrees.
-constexpr double kSphincterDrawGain = 0.1421;
-constexpr double kSphincterProtrusionFaceScale = 0.1019;
+constexpr double kSphincterDrawGain = 0.1422;
+constexpr double kSphincterProtrusionFaceScale = 0.1021;
 constexpr double kSphincterPlateau = 0.844;
-constexpr double kJawCornerWeight = 0.604;
+constexpr double kSphincterProtrusionTilt = 0.0786;
+constexpr double kJawCornerWeight = 0.603;
 constexpr double kJawNarrowingFaceScale = 0.0190;
 constexpr double kJawNarrowingRadiusFaceScale = 0.25;
 constexpr double kJawCornerRadiusFaceScale = 0.10;  // the outer corners' share of the jaw (docs/model.md 4)
@@ -482,6 +483,7 @@ Placement place_rig(const Mesh& input, const Landmarks& landmarks, const PlaceOp
     oo.draw_gain = kSphincterDrawGain;
     oo.protrusion_mm = kSphincterProtrusionFaceScale * s;
     oo.plateau = kSphincterPlateau;
+    oo.protrusion_tilt = kSphincterProtrusionTilt;
     oo.clamp = {0.0, 1.0};
 
     // 6. Jaw: pivot from the template, axis along x; weight = lower side x lateral fall-off,

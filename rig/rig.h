@@ -40,6 +40,9 @@ struct LinearMuscle {
 
 //! The orbicularis oris: a 3-D ellipsoid drawstring with a shielded centre and forward
 //! protrusion (docs/model.md section 3). Axes are the rig frame's.
+//! The largest |protrusion tilt| (docs/model.md 3): 1 - 0.9 keeps every point moving forward.
+inline constexpr double kMaxProtrusionTilt = 0.9;
+
 struct Sphincter {
     glm::dvec3 centre{0.0};
     glm::dvec3 semi_axes{0.0};  //!< a (x), b (y), e (z), mm
@@ -49,6 +52,9 @@ struct Sphincter {
     //! rho_p: the weight is full (1) for rho <= rho_p and falls smoothly to 0 at rho = 1
     //! (docs/model.md 3); 0 keeps the (1 - rho^2)^2 profile of rigs made before it existed.
     double plateau = 0;
+    //! beta: the protrusion's tilt, k_pr * w * (1 + beta * q_y / b): beta > 0 pushes the upper lip
+    //! further forward than the lower (docs/model.md 3); |beta| <= 0.9; 0 in rigs made before it.
+    double protrusion_tilt = 0;
     std::array<double, 2> clamp{0.0, 1.0};
 };
 

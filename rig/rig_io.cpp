@@ -208,6 +208,9 @@ void validate_rig(const Rig& rig, const std::string& where) {
     if (!(oo.draw_gain >= 0) || oo.draw_gain * oo.clamp[1] > 1.0)
         throw InvalidInput(where + ": orbicularis_oris.draw_gain: draw_gain * clamp max must be in "
                                    "[0, 1] so no vertex crosses the centre");
+    if (!(std::abs(oo.protrusion_tilt) <= kMaxProtrusionTilt))
+        throw InvalidInput(where + ": orbicularis_oris.protrusion_tilt: expected -0.9 <= tilt <= 0.9 so every "
+                                   "lip point moves forward");
     if (!(rig.jaw.clamp[0] >= -1.0 && rig.jaw.clamp[0] <= 0 && rig.jaw.clamp[1] > 0 &&
           rig.jaw.clamp[1] * rig.jaw.max_angle_deg <= 45))
         throw InvalidInput(where + ": jaw.clamp: expected [min, max] with -1 <= min <= 0 < max");
@@ -320,6 +323,11 @@ Rig read_rig(const std::filesystem::path& path) {
         if (!(rig.orbicularis.plateau >= 0 && rig.orbicularis.plateau < 1))
             oo["plateau"].fail("expected 0 <= plateau < 1");
     }
+    if (oo.has("protrusion_tilt")) {
+        rig.orbicularis.protrusion_tilt = oo["protrusion_tilt"].number();
+        if (!(std::abs(rig.orbicularis.protrusion_tilt) <= kMaxProtrusionTilt))
+            oo["protrusion_tilt"].fail("expected -0.9 <= protrusion_tilt <= 0.9 (every lip point moves forward)");
+    }
 
     const Field jaw = root["jaw"];
     rig.jaw.pivot = jaw["pivot"].vec3();
@@ -416,6 +424,7 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
                                {"draw_gain", oo.draw_gain},
                                {"protrusion_mm", oo.protrusion_mm},
                                {"plateau", oo.plateau},
+                               {"protrusion_tilt", oo.protrusion_tilt},
                                {"clamp", to_json(oo.clamp)}};
     doc["jaw"] = {{"name", "jaw"},
                   {"pivot", to_json(rig.jaw.pivot)},

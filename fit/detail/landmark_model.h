@@ -16,9 +16,9 @@
 namespace oris::fit::detail {
 
 // Parameter block layout: the 26 gain scales, then protrusion scale, plateau, corner weight,
-// narrowing (mm).
+// narrowing (mm), protrusion tilt.
 inline constexpr int kProtrusion = kActuatorCount, kPlateau = kActuatorCount + 1, kCorner = kActuatorCount + 2,
-              kNarrowing = kActuatorCount + 3, kThetaCount = kActuatorCount + 4;
+              kNarrowing = kActuatorCount + 3, kTilt = kActuatorCount + 4, kThetaCount = kActuatorCount + 5;
 
 // What one landmark needs to be posed under changed parameters (docs/model.md 3, 4).
 struct LandmarkParts {
@@ -30,6 +30,7 @@ struct LandmarkParts {
     bool in_sphincter = false;
     glm::dvec3 draw_dir{0.0};  // -(q_x x + q_y y) * S
     double rho = 1;
+    double height = 0;  // q_y / b, the protrusion tilt's factor
     glm::dvec3 narrowing{0.0};  // jaw narrowing at 1 mm
     double lower = 0, corner = 0, falloff = 0;  // jaw: label, corner proximity, fall-off
 };
@@ -76,7 +77,8 @@ struct LandmarkModel {
         if (L.in_sphincter) {
             const T w = smooth_plateau(L.rho, th[kPlateau]);
             const T draw = c[kOrbicularisOrisId] * th[kOrbicularisOrisId] * T(draw_gain) * w;
-            const T prot = c[kOrbicularisOrisId] * th[kProtrusion] * T(protrusion_mm) * w;
+            const T prot = c[kOrbicularisOrisId] * th[kProtrusion] * T(protrusion_mm) * w *
+                           (T(1) + th[kTilt] * T(L.height));
             for (int a = 0; a < 3; ++a) p[a] += draw * L.draw_dir[a] + prot * z[a];
         }
         for (int a = 0; a < 3; ++a) p[a] += c[kJawId] * th[kNarrowing] * L.narrowing[a];
@@ -108,7 +110,8 @@ struct RegulariserCost {
 //! per mm, the others `other_weight`.
 LandmarkModel build_landmark_model(const rig::Deformer& d, double mouth_weight, double other_weight);
 
-//! The parameters that pose the rig as it is: scales 1, its own plateau, corner weight, narrowing.
+//! The parameters that pose the rig as it is: scales 1, its own plateau, corner weight, narrowing,
+//! tilt.
 std::array<double, kThetaCount> identity_parameters(const rig::Rig& rig);
 
 }  // namespace oris::fit::detail

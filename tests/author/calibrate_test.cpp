@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -10,6 +11,8 @@
 #include "author/calibrate.h"
 #include "rig/deform.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/landmarks68.h"
+#include "rig/vocab/muscles.h"
 
 namespace oris::author {
 namespace {
@@ -46,6 +49,7 @@ TEST_P(CalibrateRoundTrip, RecoversShapesPosedWithPerturbedParameters) {
     truth.plateau = 0.45;
     truth.corner_weight = 0.7;
     truth.narrowing_mm = 0.03 * face.rig.face_scale_mm;
+    truth.protrusion_tilt = 0.3;
     const rig::Rig perturbed = fit::adjusted_rig(face.rig, face.mesh, truth);
     const ScanSet shapes = pose_shapes(face, perturbed, map, 0.2);
 
@@ -76,6 +80,72 @@ TEST_P(CalibrateRoundTrip, RecoversShapesPosedWithPerturbedParameters) {
     // The parameters that shape the landmarks are recovered too.
     EXPECT_NEAR(cal.result.adjustment.narrowing_mm, truth.narrowing_mm, 0.1);
     EXPECT_NEAR(cal.result.adjustment.gain_scale[kJawId], truth.gain_scale[kJawId], 0.02);
+    EXPECT_NEAR(cal.result.adjustment.protrusion_tilt, truth.protrusion_tilt, 0.05);
+}
+
+// RMS landmark motion of `positions` against the rest mesh over the landmarks `moved` selects.
+double rms_motion(const rig::RiggedFace& face, const std::vector<glm::dvec3>& positions, const std::vector<int>& moved) {
+    double s = 0;
+    for (int v : moved) {
+        const auto i = static_cast<std::size_t>(v);
+        s += glm::dot(positions[i] - face.mesh.positions[i], positions[i] - face.mesh.positions[i]);
+    }
+    return std::sqrt(s / static_cast<double>(moved.size()));
+}
+
+TEST(CalibrateMagnitude, AnExampleOffItsMuscleDirectionGetsItsMotionNotItsProjection) {
+    // The example is the zygomatic's own motion plus as much again at right angles to it at every
+    // landmark: positions alone keep the gain (the projection), the magnitude term raises it toward
+    // the example's RMS motion (docs/model.md 6.6).
+    const auto& face = test::rigged("mediapipe");
+    const int id = find_actuator("zygomatic_major_l")->value;
+    const std::vector<ShapeRecipe> map = {{"mouthSmile_L", {{id, 1.0}}, {}}};
+    const rig::Deformer d(face.rig, face.mesh);
+    Activations a;
+    a[id] = 1.0;
+    ScanSet set;
+    set.dir = "posed";
+    set.shapes.push_back({"mouthSmile_L", {"mouthSmile_L"}, d.pose(a)});
+    std::vector<int> moved;
+    double largest = 0;
+    for (int k = 0; k < lm68::kCount; ++k)
+        if (face.rig.landmarks.has(k)) {
+            const auto v = static_cast<std::size_t>(face.rig.landmarks[k]);
+            auto& p = set.shapes[0].positions[v];
+            const glm::dvec3 m = p - face.mesh.positions[v];
+            p += glm::cross(face.rig.frame.z, m);  // same length, at right angles in the face plane
+            largest = std::max(largest, glm::length(m));
+        }
+    for (int k = 0; k < lm68::kCount; ++k)
+        if (face.rig.landmarks.has(k)) {
+            const auto v = face.rig.landmarks[k];
+            const auto i = static_cast<std::size_t>(v);
+            if (glm::length(set.shapes[0].positions[i] - face.mesh.positions[i]) >= 0.25 * std::sqrt(2.0) * largest)
+                moved.push_back(v);
+        }
+    ASSERT_FALSE(moved.empty());
+    const double example = rms_motion(face, set.shapes[0].positions, moved);
+
+    fit::CalibrationOptions positions_only;
+    positions_only.prior_weight = kRoundTripPrior;
+    positions_only.magnitude_weight = 0;
+    fit::CalibrationOptions with_magnitude = positions_only;
+    with_magnitude.magnitude_weight = 3.0;
+    const auto p = calibrate_on_shapes(face, set, map, positions_only);
+    const auto m = calibrate_on_shapes(face, set, map, with_magnitude);
+    EXPECT_NEAR(p.result.adjustment.gain_scale[static_cast<std::size_t>(id)], 1.0, 0.02) << "the projection";
+    const double ratio_p = rms_motion(face, rig::Deformer(p.rig, face.mesh).pose(a), moved) / example;
+    const double ratio_m = rms_motion(face, rig::Deformer(m.rig, face.mesh).pose(a), moved) / example;
+    EXPECT_LT(ratio_p, 0.75);  // about 1 / sqrt 2
+    EXPECT_GT(ratio_m, 0.8);
+    EXPECT_LE(ratio_m, 1.0 + 1e-6);  // the position residual still pulls the other way
+    // A heavier magnitude weight brings the motion nearer the example's.
+    fit::CalibrationOptions heavier = with_magnitude;
+    heavier.magnitude_weight = 30.0;
+    const auto h = calibrate_on_shapes(face, set, map, heavier);
+    const double ratio_h = rms_motion(face, rig::Deformer(h.rig, face.mesh).pose(a), moved) / example;
+    EXPECT_GT(ratio_h, ratio_m);
+    EXPECT_LE(ratio_h, 1.0 + 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledFaces, CalibrateRoundTrip, ::testing::Values("mediapipe", "makehuman"),

@@ -248,6 +248,56 @@ TEST_P(DeformTest, SphincterNarrowsAndProtrudesMonotonically) {
     }
 }
 
+TEST_P(DeformTest, TheProtrusionTiltPushesTheUpperLipFurtherForwardAndEveryPointStillForward) {
+    // docs/model.md 3: k_pr * w * (1 + beta * q_y / b). More tilt: the upper lip protrudes more and
+    // the lower less; at the largest tilt every point inside the ellipsoid still moves forward, and
+    // zero contraction is still the rest mesh.
+    double gap_prev = -std::numeric_limits<double>::infinity();
+    for (double beta : {-kMaxProtrusionTilt, -0.4, 0.0, 0.4, kMaxProtrusionTilt}) {
+        Rig r = f().rig();
+        r.orbicularis.protrusion_tilt = beta;
+        const Deformer dt(r, f().mesh());
+        const auto rest = dt.pose(Activations{});
+        for (std::size_t v = 0; v < rest.size(); ++v) ASSERT_EQ(rest[v], f().mesh().positions[v]);
+        const auto m = measure_lips(r, dt.pose(single(kOrbicularisOrisId, 1.0)), f().mesh().positions);
+        const double gap = *m[LipDim::ProtrusionUpper] - *m[LipDim::ProtrusionLower];
+        EXPECT_GT(gap, gap_prev) << "tilt " << beta;
+        gap_prev = gap;
+        EXPECT_GT(*m[LipDim::ProtrusionUpper], 0.0) << "tilt " << beta;
+        EXPECT_GT(*m[LipDim::ProtrusionLower], 0.0) << "tilt " << beta;
+        const auto& oo = r.orbicularis;
+        for (int i = -9; i <= 9; ++i) {
+            const glm::dvec3 p = oo.centre + (0.1 * i * oo.semi_axes.y) * r.frame.y;
+            EXPECT_GT(glm::dot(sphincter_displacement(oo, r.frame, p), r.frame.z), 0.0)
+                << "tilt " << beta << " at " << 0.1 * i << " of b";
+        }
+    }
+}
+
+TEST_P(DeformTest, MentalisRaisesTheLowerLipAndTheChinMonotonically) {
+    // docs/model.md 6.4: the mentalis lifts the lower lip and the chin together (AU 17, the ICT
+    // mouthShrugLower scan lifts both 7-8 mm) and leaves the upper lip where it is.
+    const int l = find_actuator("mentalis_l")->value, r = find_actuator("mentalis_r")->value;
+    const auto& rest = f().mesh().positions;
+    const auto chin = static_cast<std::size_t>(f().rig().landmarks[lm68::kChin]);
+    double drop_prev = 0, chin_prev = 0;
+    for (int i = 1; i <= 10; ++i) {
+        Activations a;
+        a[l] = a[r] = 0.1 * i;
+        const auto posed = d().pose(a);
+        const auto m = measure_lips(f().rig(), posed, rest);
+        SCOPED_TRACE("mentalis=" + std::to_string(0.1 * i));
+        EXPECT_LT(*m[LipDim::LowerDrop], drop_prev);
+        const double chin_up = glm::dot(posed[chin] - rest[chin], f().rig().frame.y);
+        EXPECT_GT(chin_up, chin_prev);
+        EXPECT_NEAR(*m[LipDim::UpperRaise], 0.0, kExactTol);
+        drop_prev = *m[LipDim::LowerDrop];
+        chin_prev = chin_up;
+    }
+    EXPECT_LT(drop_prev, -kVisibleMm);
+    EXPECT_GT(chin_prev, kVisibleMm);
+}
+
 TEST_P(DeformTest, JawAtItsClosingLimitJustClosesTheLips) {
     // Placement gives the jaw a minimum below rest where the inner midline gap closes, so a
     // face modelled with its lips apart can still make /p b m/.

@@ -65,6 +65,7 @@ TEST(RigIoErrors, BadFieldsAreNamed) {
         {"version", [](auto& j) { j["version"] = 99; }, "version"},
         {"not a rig", [](auto& j) { j["format"] = "something"; }, "format"},
         {"vector length", [](auto& j) { j["jaw"]["pivot"] = {1.0, 2.0}; }, "jaw.pivot"},
+        {"protrusion tilt", [](auto& j) { j["orbicularis_oris"]["protrusion_tilt"] = 1.2; }, "orbicularis_oris.protrusion_tilt"},
     };
     for (const auto& e : edits) {
         SCOPED_TRACE(e.what);

@@ -293,7 +293,7 @@ std::vector<glm::dvec3> skinned_frame(const rig::Deformer& d, const Activations&
 // weighted angle: the two differ where the jaw weight is between 0 and 1. The figure is measured
 // here (README "glTF export") and bounded so that it cannot grow unnoticed.
 TEST(GlbTest, AnimatedJawJointStaysCloseToThePose) {
-    constexpr double kJawJointBoundMm = 1.0;  // measured 0.53 and 0.51 mm on 2026-12-18 (README)
+    constexpr double kJawJointBoundMm = 1.0;  // measured 0.87 and 0.93 mm on 2026-12-22 (README)
     for (const auto& f : faces()) {
         const rig::Deformer d(f.face.rig, f.face.mesh);
         const auto timeline = speech::read_transcript(std::string(ORIS_TEST_DATA_DIR) + "/speech/hello.lab", {});

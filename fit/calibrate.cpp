@@ -28,6 +28,7 @@ using detail::kNarrowing;
 using detail::kPlateau;
 using detail::kProtrusion;
 using detail::kThetaCount;
+using detail::kTilt;
 using detail::LandmarkModel;
 
 struct ExampleCost {
@@ -47,6 +48,34 @@ struct ExampleCost {
             const glm::dvec3& t = ex->landmarks[static_cast<std::size_t>(k)];
             for (int a = 0; a < 3; ++a) r[n++] = T(L.weight) * (p[a] - T(t[a]));
         }
+        return true;
+    }
+};
+
+// The muscle's motion magnitude against the example's (docs/model.md 6.6): the RMS landmark motion
+// of the held contractions over the landmarks the example moves by at least `moved_fraction` of its
+// largest landmark motion, minus the example's RMS motion there (the ratio oris eval scans reports,
+// docs/model.md 12.4). Positions alone give a muscle whose direction differs from its example a
+// smaller strength than the example's motion (least squares shrinks toward the projection).
+struct MagnitudeCost {
+    const LandmarkModel* model;
+    const CalibrationExample* ex;
+    std::vector<int> points;  // the moved landmarks
+    double target_rms = 0;    // the example's RMS motion over them (mm)
+    double weight = 0;
+    template <class T>
+    bool operator()(const T* th, T* r) const {
+        T c[kActuatorCount];
+        for (int i = 0; i < kActuatorCount; ++i) c[i] = T(ex->held[static_cast<std::size_t>(i)].value_or(0.0));
+        T sum(0);
+        for (int k : points) {
+            T p[3];
+            model->point(k, th, c, p);
+            const auto& rest = model->lm[static_cast<std::size_t>(k)].rest;
+            for (int a = 0; a < 3; ++a) sum += (p[a] - T(rest[a])) * (p[a] - T(rest[a]));
+        }
+        using std::sqrt;
+        r[0] = T(weight) * (sqrt(sum / T(static_cast<double>(points.size())) + T(1e-12)) - T(target_rms));
         return true;
     }
 };
@@ -83,6 +112,7 @@ RigAdjustment RigAdjustment::of(const rig::Rig& rig) {
     a.plateau = rig.orbicularis.plateau;
     a.corner_weight = rig.jaw.corner_weight;
     a.narrowing_mm = rig.jaw.narrowing_mm;
+    a.protrusion_tilt = rig.orbicularis.protrusion_tilt;
     return a;
 }
 
@@ -96,6 +126,9 @@ void CalibrationOptions::validate() const {
     check(other_weight, "other_weight");
     check(prior_weight, "prior_weight");
     check(regulariser, "regulariser");
+    check(magnitude_weight, "magnitude_weight");
+    if (!(moved_fraction > 0 && moved_fraction <= 1))
+        throw InvalidInput("calibration options: moved_fraction = " + general(moved_fraction) + ": expected 0 < f <= 1");
     if (max_iterations < 1 || max_iterations > 10000)
         throw InvalidInput("calibration options: max_iterations = " + std::to_string(max_iterations) +
                            ": expected 1..10000");
@@ -117,6 +150,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
     start[kPlateau] = rig.orbicularis.plateau > 0 ? rig.orbicularis.plateau : kStartPlateau;
     start[kCorner] = rig.jaw.corner_weight;
     start[kNarrowing] = rig.jaw.narrowing_mm;
+    start[kTilt] = rig.orbicularis.protrusion_tilt;
 
     // One solve from a starting plateau. The plateau weight is flat inside rho_p, so a landmark
     // inside it gives no gradient: the solve is repeated from several plateaus and the lowest
@@ -149,6 +183,30 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
             problem.AddResidualBlock(cost, nullptr, th.data(), ce.data());
             if (ex.free.empty()) {
                 problem.SetParameterBlockConstant(ce.data());
+                if (options.magnitude_weight > 0) {
+                    // Every contraction is held: the example is the muscles' full action, so their
+                    // motion should be as large as the example's.
+                    MagnitudeCost mc{&model, &ex, {}, 0.0, options.magnitude_weight};
+                    double largest = 0;
+                    for (int k : points)
+                        largest = std::max(largest, glm::length(ex.landmarks[static_cast<std::size_t>(k)] -
+                                                                model.lm[static_cast<std::size_t>(k)].rest));
+                    double ss = 0;
+                    for (int k : points) {
+                        const double d = glm::length(ex.landmarks[static_cast<std::size_t>(k)] -
+                                                     model.lm[static_cast<std::size_t>(k)].rest);
+                        if (largest > 0 && d >= options.moved_fraction * largest) {
+                            mc.points.push_back(k);
+                            ss += d * d;
+                        }
+                    }
+                    if (!mc.points.empty()) {
+                        mc.target_rms = std::sqrt(ss / static_cast<double>(mc.points.size()));
+                        problem.AddResidualBlock(
+                            new ceres::AutoDiffCostFunction<MagnitudeCost, 1, kThetaCount>(new MagnitudeCost(mc)),
+                            nullptr, th.data());
+                    }
+                }
             } else {
                 problem.AddResidualBlock(
                     new ceres::AutoDiffCostFunction<detail::RegulariserCost, kActuatorCount, kActuatorCount>(
@@ -192,6 +250,8 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
         problem.SetParameterUpperBound(th.data(), kCorner, 1.0);
         problem.SetParameterLowerBound(th.data(), kNarrowing, 0.0);
         problem.SetParameterUpperBound(th.data(), kNarrowing, 0.15 * rig.face_scale_mm);
+        problem.SetParameterLowerBound(th.data(), kTilt, -rig::kMaxProtrusionTilt);
+        problem.SetParameterUpperBound(th.data(), kTilt, rig::kMaxProtrusionTilt);
 
         const ceres::Solver::Options so = detail::tight_solver_options(options.max_iterations);
         ceres::Solve(so, &problem, &summary);
@@ -230,6 +290,7 @@ CalibrationResult calibrate_rig(const rig::Deformer& deformer,
     out.adjustment.plateau = th[kPlateau];
     out.adjustment.corner_weight = th[kCorner];
     out.adjustment.narrowing_mm = th[kNarrowing];
+    out.adjustment.protrusion_tilt = th[kTilt];
     for (std::size_t e = 0; e < examples.size(); ++e) {
         Activations a;
         a.c = c[e];
@@ -246,6 +307,7 @@ rig::Rig adjusted_rig(const rig::Rig& in, const rig::Mesh& rest, const RigAdjust
     r.orbicularis.draw_gain *= adj.gain_scale[kOrbicularisOrisId];
     r.orbicularis.protrusion_mm *= adj.protrusion_scale;
     r.orbicularis.plateau = adj.plateau;
+    r.orbicularis.protrusion_tilt = adj.protrusion_tilt;
     r.jaw.max_angle_deg *= adj.gain_scale[kJawId];
     r.jaw.clamp[0] = std::max(-1.0, r.jaw.clamp[0] / adj.gain_scale[kJawId]);  // the same closing angle
     r.jaw.corner_weight = adj.corner_weight;

@@ -47,11 +47,6 @@ std::pair<glm::dvec3, double> face_framing(const rig::RiggedFace& face) {
     return {centre, radius};
 }
 
-namespace {
-// The rendered lip colour reaches this many face scales behind the inner upper lip P62.
-constexpr double kLipWrapDepthFraction = 0.2;
-}  // namespace
-
 std::vector<float> lip_border_distances(const rig::RiggedFace& face) {
     const auto& rig = face.rig;
     const auto border = rig::vermilion_border(face.mesh, rig.landmarks, rig.frame);
@@ -69,7 +64,7 @@ std::vector<float> lip_border_distances(const rig::RiggedFace& face) {
             // wrap back at the corners (MakeHuman: to 0.16 s behind P62), skin farther back
             const double depth = glm::dot(face.mesh.positions[v] - face.mesh.positions[static_cast<std::size_t>(
                                                                       rig.landmarks[62])], rig.frame.z);
-            const bool wrap = depth > -kLipWrapDepthFraction * rig.face_scale_mm;
+            const bool wrap = depth > -rig::kLipDepthFraction * rig.face_scale_mm;
             out[v] = static_cast<float>(r == 1 || (inside && wrap) ? (inside ? dist : -dist) : (inside ? -1.0 : -dist));
         } else {
             out[v] = -1.0f;  // the eyes meet skin

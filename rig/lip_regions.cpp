@@ -10,6 +10,7 @@
 #include <set>
 
 #include "rig/vocab/errors.h"
+#include "rig/vocab/landmarks68.h"
 #include "rig/vocab/math.h"
 
 namespace oris::rig {
@@ -140,6 +141,90 @@ std::vector<glm::dvec2> vermilion_border(const Mesh& mesh, const Landmarks& lm, 
     }
     return out;
 }
+
+namespace {
+
+// The lips (region 1): the surface bounded by the vermilion border (docs/model.md 2.4, 7), grown
+// along the mesh from the lip line and the outer-lip landmarks (on the curve) through the
+// vertices that lie inside the border curve in the face plane and no deeper than
+// kLipDepthFraction behind P62, then cleaned: a vertex in no all-lip triangle (a spike or a
+// one-vertex strip) is dropped, a skin vertex inside the curve whose neighbours are all lip (a
+// hole) is filled, and only the pieces that hold a seed are kept.
+void label_lips(const Mesh& mesh,
+                const Adjacency& adj,
+                const LipLine& line,
+                const Landmarks& lm,
+                const Frame& frame,
+                double s,
+                std::vector<unsigned char>& region) {
+    const std::size_t n = mesh.positions.size();
+    const auto border = vermilion_border(mesh, lm, frame);
+    const glm::dvec3 front = mesh.positions[static_cast<std::size_t>(lm[lm68::kInnerTop])];
+    std::vector<char> seed(n, 0), candidate(n, 0), lip(n, 0);
+    for (const auto* arc : {&line.upper, &line.lower})
+        for (int v : *arc) seed[static_cast<std::size_t>(v)] = 1;
+    for (int p = 48; p <= 59; ++p) seed[static_cast<std::size_t>(lm[p])] = 1;
+    for (std::size_t v = 0; v < n; ++v) {
+        if (region[v] != 0) continue;  // never the interior or the eyes
+        const glm::dvec2 p = in_plane(frame, mesh.positions[v]);
+        const bool deep = glm::dot(mesh.positions[v] - front, frame.z) < -kLipDepthFraction * s;
+        // strictly inside: a vertex just outside the curve is skin (below P57 it is the lower
+        // lip's underside, which turns forward when the jaw opens); the seeds are on it
+        candidate[v] = !deep && inside_loop(p, border);
+    }
+    const auto tris = triangulate(mesh);
+    std::vector<std::vector<int>> vtris(n);
+    for (std::size_t t = 0; t < tris.size(); ++t)
+        for (int v : tris[t]) vtris[static_cast<std::size_t>(v)].push_back(static_cast<int>(t));
+    auto grow = [&] {  // keeps the lip vertices joined to a seed by lip vertices
+        std::vector<char> kept(n, 0);
+        std::vector<int> stack;
+        for (std::size_t v = 0; v < n; ++v)
+            if (seed[v] && lip[v]) {
+                kept[v] = 1;
+                stack.push_back(static_cast<int>(v));
+            }
+        while (!stack.empty()) {
+            const int u = stack.back();
+            stack.pop_back();
+            for (int w : adj.nbr[static_cast<std::size_t>(u)])
+                if (lip[static_cast<std::size_t>(w)] && !kept[static_cast<std::size_t>(w)]) {
+                    kept[static_cast<std::size_t>(w)] = 1;
+                    stack.push_back(w);
+                }
+        }
+        lip.swap(kept);
+    };
+    for (std::size_t v = 0; v < n; ++v) lip[v] = seed[v] || candidate[v];
+    grow();
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (std::size_t v = 0; v < n; ++v) {
+            if (!lip[v] || seed[v]) continue;
+            const bool in_lip_triangle = std::any_of(vtris[v].begin(), vtris[v].end(), [&](int t) {
+                const auto& tri = tris[static_cast<std::size_t>(t)];
+                return lip[static_cast<std::size_t>(tri[0])] && lip[static_cast<std::size_t>(tri[1])] &&
+                       lip[static_cast<std::size_t>(tri[2])];
+            });
+            if (!in_lip_triangle) {
+                lip[v] = 0;
+                changed = true;
+            }
+        }
+        for (std::size_t v = 0; v < n; ++v) {
+            if (lip[v] || !candidate[v] || adj.nbr[v].empty()) continue;
+            if (std::all_of(adj.nbr[v].begin(), adj.nbr[v].end(), [&](int w) { return lip[static_cast<std::size_t>(w)]; })) {
+                lip[v] = 1;
+                changed = true;
+            }
+        }
+        if (changed) grow();
+    }
+    for (std::size_t v = 0; v < n; ++v)
+        if (lip[v]) region[v] = 1;
+}
+
+}  // namespace
 
 LipLine find_lip_line(const Mesh& mesh,
                       const Landmarks& lm,
@@ -437,22 +522,6 @@ VertexLabels label_vertices(const Mesh& mesh,
         return poly;
     };
     const auto eye_r = polygon(36, 41), eye_l = polygon(42, 47);
-    // The vermilion border: the edge path through the outer-lip landmarks 48..59, denser than
-    // the twelve landmarks themselves, so a coarse mesh gets its whole lip coloured.
-    std::vector<int> border;
-    for (int p = 48; p <= 59; ++p) {
-        const int a = lm[p], b = lm[p == 59 ? 48 : p + 1];
-        auto seg = shortest_path(mesh, adj, a, b);
-        if (seg.empty()) {
-            border.clear();
-            break;
-        }
-        border.insert(border.end(), seg.begin(), seg.end() - 1);
-    }
-    std::vector<glm::dvec2> outer_lip;
-    for (int v : border) outer_lip.push_back(in_plane(frame, mesh.positions[static_cast<std::size_t>(v)]));
-    if (outer_lip.size() < 12) outer_lip = polygon(48, 59);
-    const glm::dvec3 lip_front = mesh.positions[static_cast<std::size_t>(lm[lm68::kInnerTop])];
     const glm::dvec3 eye_front = 0.5 * (mesh.positions[static_cast<std::size_t>(lm[36])] +
                                         mesh.positions[static_cast<std::size_t>(lm[45])]);
     const double s = glm::length(mesh.positions[static_cast<std::size_t>(lm[36])] -
@@ -476,13 +545,8 @@ VertexLabels label_vertices(const Mesh& mesh,
             L.excluded[v] = 1;
             continue;
         }
-        const bool front_of_lips = glm::dot(mesh.positions[v] - lip_front, frame.z) > -0.12 * s;
-        if (front_of_lips && outer_lip.size() >= 12 && inside_polygon(p, outer_lip)) L.region[v] = 1;
     }
-    for (int v : border)
-        if (L.region[static_cast<std::size_t>(v)] == 0) L.region[static_cast<std::size_t>(v)] = 1;
-    for (std::size_t v = 0; v < n; ++v)
-        if (arc[v] || static_cast<int>(v) == corner_a || static_cast<int>(v) == corner_b) L.region[v] = 1;
+    label_lips(mesh, adj, line, lm, frame, s, L.region);
     return L;
 }
 

@@ -34,6 +34,9 @@ std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm,
 //! The lip region's border: lip vertices lie inside it in the face plane, or within this fraction
 //! of the face scale outside it (the landmarks themselves are on it).
 inline constexpr double kLipBorderToleranceFraction = 0.005;
+//! The lips reach this fraction of the face scale behind the inner upper lip P62, where they wrap
+//! back at the corners (MakeHuman: to 0.16 s); the lip colour too.
+inline constexpr double kLipDepthFraction = 0.2;
 inline constexpr int kVermilionSamplesPerSpan = 12;
 
 //! The vermilion border in the face plane (frame x, y): a closed centripetal Catmull-Rom curve
@@ -46,7 +49,10 @@ double distance_to_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop
 bool inside_loop(const glm::dvec2& p, const std::vector<glm::dvec2>& loop);
 
 //! Per-vertex labels: lower-lip weight (geodesic side of the lip line, ramped within
-//! `corner_radius_mm` of the corners), the mouth interior behind the lip line, the eyes, the lips.
+//! `corner_radius_mm` of the corners), the mouth interior behind the lip line, the eyes, and the
+//! lips: the surface bounded by the vermilion border, grown along the mesh from the lip line and
+//! the outer-lip landmarks 48-59, without spikes or holes (docs/model.md 2.4).
+//! \throw oris::InvalidInput when one of the outer-lip landmarks 48-59 is absent.
 VertexLabels label_vertices(const Mesh& mesh,
                             const LipLine& line,
                             const Landmarks& lm,

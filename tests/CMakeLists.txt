@@ -12,7 +12,8 @@ add_executable(rig_test
   rig/measure_test.cpp
   rig/track_io_test.cpp
   rig/json_io_test.cpp
-  rig/robustness_test.cpp)
+  rig/robustness_test.cpp
+  rig/lip_region_test.cpp)
 target_link_libraries(rig_test PRIVATE oris::rig oris::trackio GTest::gtest_main oris_warnings)
 target_compile_definitions(rig_test PRIVATE ${ORIS_TEST_DEFS})
 target_include_directories(rig_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #include "rig/eyelids.h"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -28,23 +29,68 @@ struct Eye {
 constexpr Eye kEyes[2] = {{36, 37, 38, 39, 40, 41, kBlinkR, kCheekRaiseR, -1.0},
                           {45, 44, 43, 42, 47, 46, kBlinkL, kCheekRaiseL, +1.0}};
 
-// A lid line: frame-coordinate points ordered by x; `at` interpolates linearly in x.
+// A lid line: frame-coordinate points ordered by x; `at` interpolates y and z in x by monotone
+// cubic Hermite splines (Fritsch & Carlson 1980): smooth through the landmarks, never above or
+// below them between two, so a lid raised or closed along it arches instead of peaking at 37/38
+// (43/44) as the polyline did on MakeHuman's narrow-set lid landmarks.
 struct Line {
     std::vector<glm::dvec3> p;
+    std::vector<double> dy, dz;  // slopes at the points
     std::optional<glm::dvec3> at(double x) const {
         if (x < p.front().x || x > p.back().x) return std::nullopt;
         for (std::size_t i = 0; i + 1 < p.size(); ++i)
             if (x <= p[i + 1].x) {
-                const double t = p[i + 1].x > p[i].x ? (x - p[i].x) / (p[i + 1].x - p[i].x) : 0.0;
-                return p[i] + t * (p[i + 1] - p[i]);
+                const double h = p[i + 1].x - p[i].x;
+                if (!(h > 0)) return p[i];
+                const double t = (x - p[i].x) / h, t2 = t * t, t3 = t2 * t;
+                const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t, h01 = -2 * t3 + 3 * t2,
+                             h11 = t3 - t2;
+                return glm::dvec3(x, h00 * p[i].y + h10 * h * dy[i] + h01 * p[i + 1].y + h11 * h * dy[i + 1],
+                                  h00 * p[i].z + h10 * h * dz[i] + h01 * p[i + 1].z + h11 * h * dz[i + 1]);
             }
         return p.back();
     }
 };
 
+// Fritsch-Carlson slopes of values v at abscissae x: zero at a local extremum, limited so that
+// the spline stays monotone between the points.
+std::vector<double> monotone_slopes(const std::vector<double>& x, const std::vector<double>& v) {
+    const std::size_t n = x.size();
+    std::vector<double> secant(n > 1 ? n - 1 : 0), m(n, 0.0);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+        const double h = x[i + 1] - x[i];
+        secant[i] = h > 0 ? (v[i + 1] - v[i]) / h : 0.0;
+    }
+    if (n < 2) return m;
+    m[0] = secant[0];
+    m[n - 1] = secant[n - 2];
+    for (std::size_t i = 1; i + 1 < n; ++i)
+        m[i] = secant[i - 1] * secant[i] <= 0 ? 0.0 : 0.5 * (secant[i - 1] + secant[i]);
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+        if (secant[i] == 0) {
+            m[i] = m[i + 1] = 0;
+            continue;
+        }
+        const double a = m[i] / secant[i], b = m[i + 1] / secant[i];
+        const double r = a * a + b * b;
+        if (r > 9) {
+            const double tau = 3 / std::sqrt(r);
+            m[i] = tau * a * secant[i];
+            m[i + 1] = tau * b * secant[i];
+        }
+    }
+    return m;
+}
+
 Line make_line(std::vector<glm::dvec3> pts) {
     std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x < b.x; });
-    return {std::move(pts)};
+    std::vector<double> x, y, z;
+    for (const auto& q : pts) {
+        x.push_back(q.x);
+        y.push_back(q.y);
+        z.push_back(q.z);
+    }
+    return {std::move(pts), monotone_slopes(x, y), monotone_slopes(x, z)};
 }
 
 }  // namespace

@@ -69,7 +69,7 @@ double ArkitShape::residual_mm() const { return fit.usable ? fit.max_residual_mm
 std::vector<library::MorphEntry> ArkitShapes::made() const {
     std::vector<library::MorphEntry> out;
     for (const auto& s : shapes)
-        if (s.made) out.push_back({s.name, s.contractions});
+        if (s.made) out.push_back({s.name, s.contractions, {}, {}});
     return out;
 }
 

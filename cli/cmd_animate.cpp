@@ -137,6 +137,7 @@ void add_animate_command(CLI::App& app, Report& report) {
             arkit = std::move(named.arkit);
             if (arkit) out.glb_mesh_extras_json = R"({"arkit": )" + arkit->json() + "}";
             if (!o->audio.empty()) out.audio = produce::AudioTrack{o->audio, {}, 0};
+            out.glb_parts = produce::bundled_mouth_parts(face, samples_dir());
         } else if (!o->out.empty()) {
             out.video = produce::VideoRequest{o->out, o->width, o->height, view, {}, {}};
             out.video->parts = produce::bundled_mouth_parts(face, samples_dir());

@@ -12,6 +12,7 @@
 #include "gltf/viewer.h"
 #include "library/morph_targets.h"
 #include "produce/animate_to_video.h"
+#include "produce/pose.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/text.h"
@@ -22,7 +23,7 @@ void add_export_command(CLI::App& app, Report& report) {
     auto* cmd = app.add_subcommand("export", "write a face and its library as glTF 2.0 (.glb) with named morph targets");
     struct Opts {
         std::string rig, library, out, names = "dectalk";
-        bool muscles = false;
+        bool muscles = false, no_parts = false;
         ArkitArgs arkit;
     };
     auto o = std::make_shared<Opts>();
@@ -32,7 +33,8 @@ void add_export_command(CLI::App& app, Report& report) {
     cmd->add_option("-o,--output", o->out, "glTF binary to write (.glb)")->required();
     cmd->add_option("--names", o->names, "targets: dectalk (56 visemes + 6 emotions), oculus (15 visemes), arkit (the ARKit shapes the muscles make), all")
         ->capture_default_str();
-    cmd->add_flag("--muscles", o->muscles, "also one target per muscle at full contraction, and the jaw as a joint");
+    cmd->add_flag("--muscles", o->muscles, "also one target per muscle at full contraction, per eyelid and cheek channel and per tongue posture, and the jaw as a joint");
+    cmd->add_flag("--no-parts", o->no_parts, "leave out the teeth, gums, tongue and eyes");
     add_arkit_options(cmd, o->arkit);
     cmd->callback([o, &report] {
         if (lower_extension(o->out) != ".glb") throw InvalidInput("-o: '" + o->out + "': expected a .glb file");
@@ -45,14 +47,19 @@ void add_export_command(CLI::App& app, Report& report) {
         if (named.arkit) request.mesh_extras_json = R"({"arkit": )" + named.arkit->json() + "}";
         if (o->muscles) {
             for (auto& e : library::muscle_entries(face.rig)) request.targets.push_back(std::move(e));
+            for (auto& e : library::channel_entries()) request.targets.push_back(std::move(e));
             request.jaw_joint = true;
         }
+        // teeth, gums, tongue and eyes, when the bundled asset places on this face
+        const auto parts = o->no_parts ? std::nullopt : produce::bundled_mouth_parts(face, samples_dir());
+        if (parts) request.parts = &*parts;
         const auto r = gltf::write_glb(o->out, face, request);
         report.summary = {{"command", "export"},
                           {"output", o->out},
                           {"names", o->names},
                           {"muscles", o->muscles},
                           {"vertices", r.vertices},
+                          {"part_vertices", r.part_vertices},
                           {"triangles", r.triangles},
                           {"materials", r.primitives},
                           {"targets", r.targets},

@@ -89,6 +89,7 @@ produce::AnimateReport animate_to_mp4(const speech::PhonemeTimeline& timeline,
         arkit = std::move(named.arkit);
         if (arkit) outputs.glb_mesh_extras_json = R"({"arkit": )" + arkit->json() + "}";
         outputs.audio = std::move(audio);
+        outputs.glb_parts = produce::bundled_mouth_parts(face, samples_dir());
     } else if (!out.empty()) {
         outputs.video = produce::VideoRequest{out, a.width, a.height, view, std::move(audio), {}};
         outputs.video->parts = produce::bundled_mouth_parts(face, samples_dir());

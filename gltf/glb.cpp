@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rig/deform.h"
+#include "rig/eyelids.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 
@@ -40,6 +41,25 @@ constexpr std::array<RegionLook, 4> kRegions = {{
     {"interior", {0.35, 0.10, 0.12, 1.0}, 0.7, true},
     {"eye", {0.92, 0.92, 0.90, 1.0}, 0.2, false},
 }};
+// The mouth parts' materials, and which each rig::PartKind is drawn with.
+constexpr std::array<RegionLook, 5> kPartLooks = {{
+    {"teeth", {0.93, 0.91, 0.84, 1.0}, 0.3, false},
+    {"gum", {0.78, 0.42, 0.45, 1.0}, 0.5, false},
+    {"tongue", {0.76, 0.40, 0.42, 1.0}, 0.5, false},
+    {"sclera", {0.95, 0.95, 0.93, 1.0}, 0.15, false},
+    {"iris", {0.30, 0.22, 0.15, 1.0}, 0.15, false},
+}};
+std::size_t part_look(rig::PartKind k) {
+    switch (k) {
+        case rig::PartKind::UpperTeeth:
+        case rig::PartKind::LowerTeeth: return 0;
+        case rig::PartKind::UpperGum: return 1;
+        case rig::PartKind::LowerMouth: return 2;
+        case rig::PartKind::Sclera: return 3;
+        case rig::PartKind::Iris: return 4;
+    }
+    return 0;
+}
 
 // The binary chunk and the JSON arrays that index it.
 class Builder {
@@ -235,9 +255,13 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
     // morph targets
     ordered_json targets = ordered_json::array(), names = ordered_json::array();
     std::vector<glm::dvec3> posed;
+    const auto lids = rig::make_eyelids(rig, rest, request.parts);
     for (const auto& entry : request.targets) {
         for (int i = 0; i < kActuatorCount; ++i) check_finite(entry.contractions[i], "target " + entry.name);
+        for (double c : entry.eyes) check_finite(c, "target " + entry.name + " eye channel");
+        for (double c : entry.tongue) check_finite(c, "target " + entry.name + " tongue posture");
         deformer.pose(entry.contractions, posed);
+        rig::pose_eyelids(lids, entry.eyes, posed);
         const auto normals = vertex_normals(posed, triangles);
         std::vector<glm::dvec3> dp(n), dn(n);
         for (std::size_t v = 0; v < n; ++v) {
@@ -287,6 +311,71 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
                              {"mode", kTriangles}};
         if (!targets.empty()) prim["targets"] = targets;
         primitives.push_back(prim);
+    }
+    if (const rig::MouthParts* parts = request.parts) {
+        // the parts' own vertices and targets, one primitive per material
+        const std::size_t m = parts->rest.size();
+        report.part_vertices = m;
+        ordered_json pattr;
+        pattr["POSITION"] = b.floats(to_floats(parts->rest, kMetresPerMm), m, "VEC3", true);
+        const auto part_normals = vertex_normals(parts->rest, parts->triangles);
+        pattr["NORMAL"] = b.floats(to_floats(part_normals, 1.0), m, "VEC3", false);
+        if (skinned) {
+            std::vector<std::uint8_t> joints(4 * m, 0);
+            std::vector<float> weights(4 * m, 0.0f);
+            for (std::size_t v = 0; v < m; ++v) {
+                joints[4 * v] = parts->jaw[v] ? 1 : 0;
+                weights[4 * v] = 1.0f;
+            }
+            pattr["JOINTS_0"] = b.accessor({{"bufferView", b.view(joints.data(), joints.size(), kArrayBuffer)},
+                                            {"componentType", kUnsignedByte},
+                                            {"count", m},
+                                            {"type", "VEC4"}});
+            pattr["WEIGHTS_0"] = b.floats(weights, m, "VEC4", false);
+        }
+        ordered_json ptargets = ordered_json::array();
+        for (const auto& entry : request.targets) {
+            const auto pp = rig::pose_mouth_parts(*parts, deformer, entry.contractions, entry.tongue);
+            const auto normals = vertex_normals(pp, parts->triangles);
+            std::vector<glm::dvec3> dp(m), dn(m);
+            for (std::size_t v = 0; v < m; ++v) {
+                dp[v] = pp[v] - parts->rest[v];
+                dn[v] = normals[v] - part_normals[v];
+                report.max_displacement_mm = std::max(report.max_displacement_mm, glm::length(dp[v]));
+            }
+            bool sp = false, sn = false;
+            const int pa = delta_accessor(b, to_floats(dp, kMetresPerMm), true, sp);
+            const int na = delta_accessor(b, to_floats(dn, 1.0), false, sn);
+            ptargets.push_back({{"POSITION", pa}, {"NORMAL", na}});
+        }
+        std::array<std::vector<std::uint32_t>, kPartLooks.size()> by_look;
+        for (const auto& t : parts->triangles) {
+            auto& list = by_look[part_look(parts->kind[static_cast<std::size_t>(t[0])])];
+            for (int v : t) list.push_back(static_cast<std::uint32_t>(v));
+        }
+        for (std::size_t r = 0; r < kPartLooks.size(); ++r) {
+            const auto& list = by_look[r];
+            if (list.empty()) continue;
+            const auto [lo, hi] = std::minmax_element(list.begin(), list.end());
+            const int view = b.view(list.data(), list.size() * 4, kElementArrayBuffer);
+            const int idx = b.accessor({{"bufferView", view},
+                                        {"componentType", kUnsignedInt},
+                                        {"count", list.size()},
+                                        {"type", "SCALAR"},
+                                        {"min", {*lo}},
+                                        {"max", {*hi}}});
+            const auto& look = kPartLooks[r];
+            materials.push_back({{"name", look.name},
+                                 {"pbrMetallicRoughness",
+                                  {{"baseColorFactor", look.colour}, {"metallicFactor", 0.0}, {"roughnessFactor", look.roughness}}},
+                                 {"doubleSided", look.double_sided}});
+            ordered_json prim = {{"attributes", pattr},
+                                 {"indices", idx},
+                                 {"material", materials.size() - 1},
+                                 {"mode", kTriangles}};
+            if (!ptargets.empty()) prim["targets"] = ptargets;
+            primitives.push_back(prim);
+        }
     }
     report.primitives = primitives.size();
 

@@ -8,6 +8,13 @@
 //! vertex attributes, each with its own material. Each morph target is the exact posed mesh minus
 //! rest (rig::Deformer), normals deltas included; a target is a sparse accessor when that is
 //! smaller than a dense one. Names go into `mesh.extras.targetNames`.
+//!
+//! A target's eyelid and cheek channels (rig/eyelids.h) are part of its face delta, as `oris pose`
+//! poses them. With mouth parts (teeth, gums, tongue, eyeballs: rig/mouth_parts.h) the mesh gets
+//! one more primitive per part material (teeth, gum, tongue, sclera, iris) over the parts' own
+//! vertices, carrying the same targets: each the parts posed with the entry's contractions (the
+//! jaw turns the lower teeth and tongue) and tongue postures, minus rest; with the jaw joint the
+//! lower parts are skinned to it at weight 1.
 
 #include <cstddef>
 #include <filesystem>
@@ -16,6 +23,7 @@
 #include <vector>
 
 #include "library/morph_targets.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 
 namespace oris::gltf {
@@ -39,10 +47,13 @@ struct GlbRequest {
     //! Members added to mesh.extras beside targetNames (e.g. {"arkit": {...}}, the ARKit names made
     //! and left out); JSON object text, "" for none.
     std::string mesh_extras_json;
+    //! Teeth, gums, tongue and eyes placed on the face (rig::place_mouth_parts); none if null.
+    const rig::MouthParts* parts = nullptr;
 };
 
 struct GlbReport {
     std::size_t vertices = 0, triangles = 0, primitives = 0;
+    std::size_t part_vertices = 0;  //!< of the mouth parts, when given
     std::size_t targets = 0, sparse_targets = 0;
     std::size_t bytes = 0;
     //! The largest |delta| of any target (mm), over all vertices.

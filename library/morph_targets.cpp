@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 
+#include "library/eyes.h"
 #include "library/posture.h"
 #include "library/starter.h"
+#include "library/tongue.h"
 #include "rig/vocab/errors.h"
 
 namespace oris::library {
@@ -34,11 +36,12 @@ std::vector<MorphEntry> dectalk_entries(const VisemeLibrary& lib, const rig::Rig
     std::vector<MorphEntry> out;
     for (int code = 0; code < kVisemeCount; ++code)
         out.push_back({std::string(kVisemeCodes[static_cast<std::size_t>(code)]),
-                       posture(lib, rig, code, EmotionTrack{}, 1.0)});
+                       posture(lib, rig, code, EmotionTrack{}, 1.0), {}, tongue_posture(code)});
     for (int e = 0; e < kEmotionCount; ++e) {
         EmotionTrack mood;
         mood.keys.push_back({0.0, e, 1.0});
-        out.push_back({std::string(kEmotionNames[static_cast<std::size_t>(e)]), posture(lib, rig, 0, mood, 1.0)});
+        out.push_back({std::string(kEmotionNames[static_cast<std::size_t>(e)]), posture(lib, rig, 0, mood, 1.0),
+                       emotion_eyes(e), {}});
     }
     return out;
 }
@@ -76,8 +79,23 @@ std::vector<MorphEntry> named_entries(NameSet set, const VisemeLibrary& lib, con
 std::vector<MorphEntry> muscle_entries(const rig::Rig& rig) {
     std::vector<MorphEntry> out;
     for (int id = 0; id < kActuatorCount; ++id) {
-        MorphEntry e{std::string(kActuatorNames[static_cast<std::size_t>(id)]), {}};
+        MorphEntry e{std::string(kActuatorNames[static_cast<std::size_t>(id)]), {}, {}, {}};
         e.contractions[id] = rig.clamp(id)[1];
+        out.push_back(e);
+    }
+    return out;
+}
+
+std::vector<MorphEntry> channel_entries() {
+    std::vector<MorphEntry> out;
+    for (int k = 0; k < rig::kEyeActuatorCount; ++k) {
+        MorphEntry e{std::string(rig::kEyeActuatorNames[static_cast<std::size_t>(k)]), {}, {}, {}};
+        e.eyes[static_cast<std::size_t>(k)] = 1.0;  // the top of kBlinkRange and kCheekRaiseRange
+        out.push_back(e);
+    }
+    for (int k = 0; k < rig::kTongueActuatorCount; ++k) {
+        MorphEntry e{std::string(rig::kTongueActuatorNames[static_cast<std::size_t>(k)]), {}, {}, {}};
+        e.tongue[static_cast<std::size_t>(k)] = 1.0;
         out.push_back(e);
     }
     return out;

@@ -12,16 +12,21 @@
 #include <vector>
 
 #include "library/viseme_library.h"
+#include "rig/eyelids.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig.h"
 #include "rig/vocab/muscles.h"
 #include "speech/phonemes.h"
 
 namespace oris::library {
 
-//! A named morph target: the contractions it poses.
+//! A named morph target: the contractions it poses, with the eyelid and cheek channels
+//! (rig/eyelids.h) and the tongue postures (rig/mouth_parts.h) it sets.
 struct MorphEntry {
     std::string name;
     Activations contractions;
+    rig::EyeActivations eyes{};
+    rig::TongueActivations tongue{};
 };
 
 //! The Oculus (OVRLipSync) viseme blendshape names, in speech::kMetaVisemeNames order.
@@ -53,9 +58,10 @@ enum class NameSet { Dectalk, Oculus, Arkit, All };
 //! \throw oris::InvalidInput for a name other than dectalk, oculus, arkit, all.
 NameSet parse_name_set(std::string_view name);
 
-//! The 56 visemes (named by DECtalk code) and the six emotions, each the contractions
+//! The 56 visemes (named by DECtalk code) and the six emotions, each what
 //! `oris pose --library --viseme CODE` (or `--emotion NAME`) poses: library::posture at speech
-//! weight 1, emotions at weight 1 over the rest viseme.
+//! weight 1 with the viseme's tongue posture (library/tongue.h), emotions at weight 1 over the
+//! rest viseme with their eyelid and cheek channels (library/eyes.h).
 std::vector<MorphEntry> dectalk_entries(const VisemeLibrary& lib, const rig::Rig& rig);
 
 //! The 15 Oculus visemes: each the mean of the contractions of the library visemes of that class
@@ -69,5 +75,15 @@ std::vector<MorphEntry> named_entries(NameSet set, const VisemeLibrary& lib, con
 
 //! One target per actuator at full contraction (its clamp maximum), named as in the rig file.
 std::vector<MorphEntry> muscle_entries(const rig::Rig& rig);
+
+//! One target per eyelid and cheek channel (rig::kEyeActuatorNames: blink_l, blink_r,
+//! cheek_raise_l, cheek_raise_r) and per tongue posture (rig::kTongueActuatorNames), each at its
+//! range's maximum (1), in that order: exported beside the muscles like them.
+std::vector<MorphEntry> channel_entries();
+//! Where channel_entries() puts eye channel k and tongue posture k.
+inline constexpr std::size_t channel_entry_of_eye(int k) { return static_cast<std::size_t>(k); }
+inline constexpr std::size_t channel_entry_of_tongue(int k) {
+    return static_cast<std::size_t>(rig::kEyeActuatorCount + k);
+}
 
 }  // namespace oris::library

@@ -39,8 +39,10 @@ struct VideoRequest {
     std::optional<rig::MouthParts> parts;
 };
 
-//! The per-frame curves CSV: `time_s`, then the contractions (`oris animate`) or not (`oris say`,
-//! `oris sync`), then the lip dimensions `<dimension>_mm` (empty where a dimension is missing).
+//! The per-frame curves CSV: `time_s`, then the contractions (`oris animate`: the muscles, the
+//! eyelid and cheek channels blink_l ... cheek_raise_r, the tongue postures tongue_tip_up ...
+//! tongue_low) or not (`oris say`, `oris sync`), then the lip dimensions `<dimension>_mm` (empty
+//! where a dimension is missing).
 enum class CurveColumns { LipDimensions, ContractionsAndLipDimensions };
 
 //! What to write; empty paths are not written.
@@ -54,12 +56,15 @@ struct AnimateOutputs {
     std::filesystem::path meshes;  //!< folder: frame_00000.obj, frame_00001.obj, ...
     std::filesystem::path plot;    //!< PNG of width and openness over time with the phonemes
     std::string plot_title;
-    //! glTF binary: the face with `glb_targets` (at weight 0), one target per muscle and the jaw
-    //! joint, and one animation driving the muscle weights (contraction / clamp maximum) and the
-    //! jaw joint's rotation at every frame; `audio` is written beside it as <name>.wav and named
-    //! in asset.extras.audio.
+    //! glTF binary: the face with `glb_targets` (at weight 0), one target per muscle, per eyelid
+    //! and cheek channel and per tongue posture (library::channel_entries) and the jaw joint, and
+    //! one animation driving the muscle weights (contraction / clamp maximum), the channels'
+    //! (their contractions: blinks, the emotions' lids and cheeks, the tongue track) and the jaw
+    //! joint's rotation at every frame; `audio` is written beside it as <name>.wav and named in
+    //! asset.extras.audio.
     std::filesystem::path glb;
     std::vector<library::MorphEntry> glb_targets;
+    std::optional<rig::MouthParts> glb_parts;  //!< drawn in the glb too (gltf::GlbRequest::parts)
     std::string glb_mesh_extras_json;  //!< gltf::GlbRequest::mesh_extras_json
     std::optional<AudioTrack> audio;
 };
@@ -89,9 +94,11 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
 //! The .wav written beside a .glb animation: `speech.glb` -> `speech.wav`.
 std::filesystem::path glb_audio_path(const std::filesystem::path& glb);
 
-//! Writes the curves CSV of `frames` with their lip dimensions `lips` (one per frame), atomically.
+//! Writes the curves CSV of `frames` with their tongue postures `tongue` and lip dimensions `lips`
+//! (one each per frame), atomically. \throw oris::InvalidInput when `tongue` does not match.
 void write_curves(const std::filesystem::path& path,
                   const std::vector<library::AnimationFrame>& frames,
+                  const std::vector<rig::TongueActivations>& tongue,
                   const std::vector<LipDimensions>& lips,
                   CurveColumns columns);
 

@@ -84,7 +84,7 @@ TEST(ExportCliTest, EveryExportPassesTheValidator) {
                     EXPECT_GT(made, 0);
                 }
                 const int expected = (set == "dectalk" ? 62 : set == "oculus" ? 15 : set == "all" ? 77 : 0) +
-                                     made + (muscles ? 26 : 0);
+                                     made + (muscles ? 26 + 4 + 4 : 0);  // muscles, eye channels, tongue
                 EXPECT_EQ(j["targets"], expected);
                 files.push_back(out);
             }
@@ -143,7 +143,11 @@ TEST(ExportCliTest, AnimationHasOneKeyPerFrameAndItsAudioBeside) {
     const auto& anim = model.animations[0];
     ASSERT_EQ(anim.channels.size(), 2u);  // weights, jaw rotation
     const auto names = oris::test::target_names(model);
-    EXPECT_EQ(names.size(), 62u + 26u);
+    EXPECT_EQ(names.size(), 62u + 26u + 4u + 4u);  // named, muscles, eye and cheek channels, tongue
+    const std::size_t tip_up = static_cast<std::size_t>(
+        std::find(names.begin(), names.end(), "tongue_tip_up") - names.begin());
+    ASSERT_LT(tip_up, names.size());
+    double most_tip_up = 0;
     for (const auto& c : anim.channels) {
         const auto& s = anim.samplers.at(static_cast<std::size_t>(c.sampler));
         const auto times = oris::test::read_floats(model, s.input);
@@ -156,11 +160,23 @@ TEST(ExportCliTest, AnimationHasOneKeyPerFrameAndItsAudioBeside) {
                 EXPECT_GE(w, 0.0f);
                 EXPECT_LE(w, 1.0f);
             }
+            for (std::size_t i = 0; i < frames; ++i) most_tip_up = std::max(most_tip_up, double(out[i * names.size() + tip_up]));
         } else {
             EXPECT_EQ(c.target_path, "rotation");
             EXPECT_EQ(out.size(), 4 * frames);
         }
     }
+    EXPECT_GT(most_tip_up, 0.5) << "the tongue tip rises for /l/ and /d/ of hello";
+    // the teeth, gums, tongue and eyes are in the file, with the same targets
+    std::size_t part_primitives = 0;
+    for (const auto& p : model.meshes[0].primitives) {
+        const auto& m = model.materials.at(static_cast<std::size_t>(p.material)).name;
+        if (m == "teeth" || m == "gum" || m == "tongue" || m == "sclera" || m == "iris") {
+            ++part_primitives;
+            EXPECT_EQ(p.targets.size(), names.size());
+        }
+    }
+    EXPECT_EQ(part_primitives, 5u);
     EXPECT_FALSE(model.asset.extras.Has("audio"));  // animate without --audio: no audio
     expect_valid({glb});
 }

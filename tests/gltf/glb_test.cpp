@@ -7,16 +7,21 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "author/arkit.h"
 #include "gltf/glb.h"
 #include "library/morph_targets.h"
 #include "library/posture.h"
+#include "library/eyes.h"
 #include "library/starter.h"
+#include "library/tongue.h"
 #include "speech/transcript.h"
 #include "library/viseme_library.h"
 #include "gltf_support.h"
 #include "rig/deform.h"
+#include "rig/eyelids.h"
+#include "rig/mouth_parts.h"
 #include "rig/rig_io.h"
 #include "rig/vocab/errors.h"
 #include "support/run_oris.h"
@@ -59,9 +64,18 @@ gltf::GlbRequest all_targets(const Face& f, bool muscles) {
     r.targets = library::named_entries(library::NameSet::All, f.lib, f.face.rig);
     if (muscles) {
         for (auto& e : library::muscle_entries(f.face.rig)) r.targets.push_back(e);
+        for (auto& e : library::channel_entries()) r.targets.push_back(e);
         r.jaw_joint = true;
     }
     return r;
+}
+
+// The face of a target as `oris pose` poses it: the muscles, then the eyelid and cheek channels.
+std::vector<glm::dvec3> posed_entry(const rig::Deformer& deformer, const rig::Eyelids& lids,
+                                    const library::MorphEntry& e) {
+    auto posed = deformer.pose(e.contractions);
+    rig::pose_eyelids(lids, e.eyes, posed);
+    return posed;
 }
 
 // The largest |rest + target delta - posed entry| over every target, vertex and coordinate (mm).
@@ -69,11 +83,12 @@ double worst_target_error(const tinygltf::Model& model, const Face& f, const glt
     const auto& prim = model.meshes[0].primitives.at(0);
     const auto rest = test::read_floats(model, prim.attributes.at("POSITION"));
     const rig::Deformer deformer(f.face.rig, f.face.mesh);
+    const auto lids = rig::make_eyelids(f.face.rig, f.face.mesh.positions, request.parts);
     const std::size_t n = f.face.mesh.positions.size();
     double worst = 0;
     for (std::size_t t = 0; t < request.targets.size(); ++t) {
         const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
-        const auto posed = deformer.pose(request.targets[t].contractions);
+        const auto posed = posed_entry(deformer, lids, request.targets[t]);
         for (std::size_t v = 0; v < n; ++v)
             for (int k = 0; k < 3; ++k) {
                 const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
@@ -93,12 +108,14 @@ TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
         ASSERT_EQ(model.meshes.size(), 1u);
         const auto names = test::target_names(model);
         ASSERT_EQ(names.size(), request.targets.size());
-        ASSERT_EQ(names.size(), 56u + 6u + 15u + 26u);
+        ASSERT_EQ(names.size(), 56u + 6u + 15u + 26u + 4u + 4u);
         EXPECT_EQ(names.front(), "_");
         EXPECT_EQ(names[56], "sadness");
         EXPECT_EQ(names[62], "viseme_sil");
         EXPECT_EQ(names[76], "viseme_U");
-        EXPECT_EQ(names.back(), "mentalis_r");
+        EXPECT_EQ(names[77 + 25], "mentalis_r");
+        EXPECT_EQ(names[77 + 26], "blink_l");
+        EXPECT_EQ(names.back(), "tongue_low");
         EXPECT_GT(report.sparse_targets, 0u);
 
         const auto& prim = model.meshes[0].primitives.at(0);
@@ -171,6 +188,75 @@ TEST(GlbTest, DectalkEntriesAreWhatOrisPosePoses) {
         const auto mood = library::parse_emotion("happiness");
         const auto a = library::posture(f.lib, f.face.rig, 0, mood, 1.0);
         for (int i = 0; i < kActuatorCount; ++i) EXPECT_EQ(entries[56 + 4].contractions[i], a[i]);
+        // with the tongue posture of each viseme and the eye channels of each emotion
+        EXPECT_EQ(entries[static_cast<std::size_t>(library::viseme_index("th"))].tongue, library::tongue_posture(library::viseme_index("th")));
+        EXPECT_EQ(entries[56 + 4].eyes, library::emotion_eyes(4));
+    }
+}
+
+// With the mouth parts: their own primitives carry every target, each the parts posed with the
+// entry's contractions and tongue postures (the jaw turns the lower teeth and tongue); the eye
+// and cheek channels move the face's lids and cheeks as rig::pose_eyelids does.
+TEST(GlbTest, MouthPartsAndEyeChannelsAreTargetsLikeTheMuscles) {
+    for (const auto& f : faces()) {
+        SCOPED_TRACE(f.name);
+        const auto parts = rig::place_mouth_parts(
+            f.face.rig, f.face.mesh,
+            rig::read_parts_asset(rig::bundled_parts_asset(ORIS_SAMPLES_DIR), rig::parse_unit("cm")));
+        gltf::GlbRequest request;
+        for (auto& e : library::dectalk_entries(f.lib, f.face.rig))
+            if (e.name == "th" || e.name == "k" || e.name == "aa" || e.name == "surprise") request.targets.push_back(e);
+        for (auto& e : library::channel_entries()) request.targets.push_back(e);
+        request.parts = &parts;
+        request.jaw_joint = true;
+        const fs::path out = work() / (f.name + "_parts.glb");
+        const auto report = gltf::write_glb(out, f.face, request);
+        EXPECT_EQ(report.part_vertices, parts.rest.size());
+        const auto model = test::load_glb(out.string());
+        const auto& face_prim = model.meshes[0].primitives.at(0);
+        const rig::Deformer deformer(f.face.rig, f.face.mesh);
+        // the face: every target (the eye channels too) is the posed entry
+        EXPECT_LT(worst_target_error(model, f, request), kRoundTripTolMm);
+        // the parts: primitives over their own vertices, named by material
+        std::set<std::string> materials;
+        int part_position = -1;
+        for (const auto& p : model.meshes[0].primitives) {
+            ASSERT_EQ(p.targets.size(), request.targets.size());
+            if (p.attributes.at("POSITION") == face_prim.attributes.at("POSITION")) continue;
+            materials.insert(model.materials.at(static_cast<std::size_t>(p.material)).name);
+            if (part_position >= 0) {
+                EXPECT_EQ(p.attributes.at("POSITION"), part_position);
+            }
+            part_position = p.attributes.at("POSITION");
+            EXPECT_TRUE(p.attributes.count("JOINTS_0"));
+        }
+        EXPECT_EQ(materials, (std::set<std::string>{"gum", "iris", "sclera", "teeth", "tongue"}));
+        ASSERT_GE(part_position, 0);
+        const auto rest = test::read_floats(model, part_position);
+        ASSERT_EQ(rest.size(), 3 * parts.rest.size());
+        const auto& prim = *std::find_if(model.meshes[0].primitives.begin(), model.meshes[0].primitives.end(),
+                                         [&](const auto& p) { return p.attributes.at("POSITION") == part_position; });
+        double worst = 0, tongue_moved = 0;
+        for (std::size_t t = 0; t < request.targets.size(); ++t) {
+            const auto& e = request.targets[t];
+            const auto want = rig::pose_mouth_parts(parts, deformer, e.contractions, e.tongue);
+            const auto delta = test::read_floats(model, prim.targets[t].at("POSITION"));
+            for (std::size_t v = 0; v < parts.rest.size(); ++v)
+                for (int k = 0; k < 3; ++k) {
+                    const double mm = 1000.0 * (static_cast<double>(rest[3 * v + k]) + static_cast<double>(delta[3 * v + k]));
+                    worst = std::max(worst, std::abs(mm - want[v][k]));
+                    if (e.name.rfind("tongue_", 0) == 0) tongue_moved = std::max(tongue_moved, 1000.0 * std::abs(delta[3 * v + k]));
+                }
+        }
+        EXPECT_LT(worst, kRoundTripTolMm);
+        EXPECT_GT(tongue_moved, 1.0) << "the tongue postures move the tongue";
+        // a blink closes the lid: the blink_l target moves the face by about the eye opening
+        const auto names = test::target_names(model);
+        const auto blink = std::find(names.begin(), names.end(), "blink_l") - names.begin();
+        const auto d = test::read_floats(model, face_prim.targets.at(static_cast<std::size_t>(blink)).at("POSITION"));
+        double most = 0;
+        for (float x : d) most = std::max(most, 1000.0 * std::abs(static_cast<double>(x)));
+        EXPECT_GT(most, 0.03 * f.face.rig.face_scale_mm) << "blink_l moves the lid";
     }
 }
 

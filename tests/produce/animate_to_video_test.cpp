@@ -9,9 +9,11 @@
 
 #include "library/lip_checks.h"
 #include "library/starter.h"
+#include "library/tongue.h"
 #include "produce/animate_to_video.h"
 #include "produce_support.h"
 #include "rig/deform.h"
+#include "rig/eyelids.h"
 #include "rig/measure.h"
 #include "rig/vocab/errors.h"
 #include "speech/transcript.h"
@@ -61,6 +63,7 @@ AnimateReport animate(const AnimateOutputs& out) {
 struct Expected {
     std::vector<library::AnimationFrame> frames;
     std::vector<LipDimensions> lips;
+    std::vector<rig::TongueActivations> tongue;
 };
 Expected expected() {
     const auto& face = test::makehuman_face();
@@ -72,6 +75,9 @@ Expected expected() {
     for (const auto& f : e.frames)
         e.lips.push_back(
             rig::measure_lips(face.rig, deformer.pose(f.contractions), face.mesh.positions));
+    std::vector<double> times;
+    for (const auto& f : e.frames) times.push_back(f.time_s);
+    e.tongue = library::tongue_track(hello(), times);
     return e;
 }
 
@@ -187,20 +193,38 @@ TEST(AnimateToVideo, TheCurvesCsvRoundTripsTheLipDimensions) {
         ASSERT_EQ(rows.size(), want.frames.size() + 1);
         // header: time_s, [the actuators,] the lip dimensions in mm
         std::vector<std::string> header{"time_s"};
-        if (contractions)
+        if (contractions) {
             for (auto n : kActuatorNames) header.emplace_back(n);
+            for (auto n : rig::kEyeActuatorNames) header.emplace_back(n);
+            for (auto n : rig::kTongueActuatorNames) header.emplace_back(n);
+        }
         for (auto n : kLipDimNames) header.push_back(std::string(n) + "_mm");
         EXPECT_EQ(rows[0], header);
-        const std::size_t lips_at = contractions ? 1 + kActuatorCount : 1;
+        const std::size_t channels_at = 1 + kActuatorCount;
+        const std::size_t lips_at =
+            contractions ? channels_at + rig::kEyeActuatorCount + rig::kTongueActuatorCount : 1;
+        double tongue_moved = 0;
         for (std::size_t i = 0; i < want.frames.size(); ++i) {
             const auto& row = rows[i + 1];
             ASSERT_EQ(row.size(), header.size()) << "row " << i;
             expect_near_cell(row[0], want.frames[i].time_s, "time");
-            if (contractions)
+            if (contractions) {
                 for (int p = 0; p < kActuatorCount; ++p)
                     expect_near_cell(row[1 + static_cast<std::size_t>(p)],
                                      want.frames[i].contractions[p],
                                      std::string(kActuatorNames[static_cast<std::size_t>(p)]));
+                // the eye channels of the frame (blinks), the tongue track
+                for (int k = 0; k < rig::kEyeActuatorCount; ++k) {
+                    const double e = rig::clamp_eye(k, want.frames[i].eyes[static_cast<std::size_t>(k)]);
+                    expect_near_cell(row[channels_at + static_cast<std::size_t>(k)], e, "eye channel");
+                }
+                for (int k = 0; k < rig::kTongueActuatorCount; ++k) {
+                    const double t = want.tongue[i][static_cast<std::size_t>(k)];
+                    expect_near_cell(row[channels_at + rig::kEyeActuatorCount + static_cast<std::size_t>(k)], t,
+                                     "tongue posture");
+                    tongue_moved = std::max(tongue_moved, t);
+                }
+            }
             for (int d = 0; d < kLipDimCount; ++d) {
                 const auto& v = want.lips[i].mm[static_cast<std::size_t>(d)];
                 const auto& cell = row[lips_at + static_cast<std::size_t>(d)];
@@ -211,6 +235,9 @@ TEST(AnimateToVideo, TheCurvesCsvRoundTripsTheLipDimensions) {
             }
         }
         EXPECT_EQ(r.written, std::vector<std::string>{out.curves.string()});
+        if (contractions) {
+            EXPECT_GT(tongue_moved, 0.5) << "the tongue moves";
+        }
     }
     EXPECT_EQ(file_names(dir), (std::vector<std::string>{"all.csv", "lips.csv"}));
 }

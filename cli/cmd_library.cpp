@@ -7,8 +7,10 @@
 #include "cli/registry.h"
 #include "library/animate.h"
 #include "library/check.h"
+#include "library/eyes.h"
 #include "library/posture.h"
 #include "library/starter.h"
+#include "library/tongue.h"
 #include "library/viseme_library.h"
 #include "produce/pose.h"
 #include "rig/vocab/errors.h"
@@ -123,6 +125,7 @@ void add_library_command(CLI::App& app, Report& report) {
         std::string library, rig, viseme, emotion, out, view = "front";
         double speech_weight = 1.0;
         int width = 640, height = 480;
+        bool no_parts = false;
     };
     auto po = std::make_shared<PoseOpts>();
     pose->add_option("--library", po->library, "library file")
@@ -136,6 +139,7 @@ void add_library_command(CLI::App& app, Report& report) {
         ->check(CLI::Range(0.0, 1.0));
     pose->add_option("-o,--output", po->out, "output .png, .obj, .ply, .off or .stl")->required();
     pose->add_option("--view", po->view, "front, profile or three-quarter")->capture_default_str();
+    pose->add_flag("--no-parts", po->no_parts, "images: leave out the teeth, gums, tongue and eyes");
     pose->add_option("--width", po->width, "image width")
         ->capture_default_str()
         ->check(CLI::Range(16, 8192));
@@ -154,7 +158,13 @@ void add_library_command(CLI::App& app, Report& report) {
         const auto lib = library::read_library(po->library);
         const auto face = rig::load_rigged_face(po->rig);
         const Activations a = library::posture(lib, face.rig, code, mood, po->speech_weight);
-        const auto lips = produce::write_pose(face, a, po->out, {view, false, po->width, po->height});
+        produce::PoseChannels channels;
+        channels.tongue = library::tongue_posture(code);
+        channels.eyes = library::mixed_eyes(mood.weights_at(0.0));
+        std::optional<rig::MouthParts> parts;
+        if (ext == ".png" && !po->no_parts) parts = produce::bundled_mouth_parts(face, samples_dir());
+        if (parts) channels.parts = &*parts;
+        const auto lips = produce::write_pose(face, a, po->out, {view, false, po->width, po->height}, channels);
         report.summary = {
             {"command", "library pose"},
             {"output", po->out},
@@ -169,6 +179,7 @@ void add_library_command(CLI::App& app, Report& report) {
     struct SheetOpts {
         std::string library, rig, what = "visemes", emotion, out;
         int size = 240, columns = 8;
+        bool no_parts = false;
     };
     auto so2 = std::make_shared<SheetOpts>();
     sheet->add_option("--library", so2->library, "library file")
@@ -179,6 +190,7 @@ void add_library_command(CLI::App& app, Report& report) {
     sheet->add_option(
         "--emotion", so2->emotion, "blend every viseme with this emotion, e.g. happiness:0.5");
     sheet->add_option("-o,--output", so2->out, "PNG to write")->required();
+    sheet->add_flag("--no-parts", so2->no_parts, "leave out the teeth, gums, tongue and eyes");
     sheet->add_option("--size", so2->size, "tile size in pixels")
         ->capture_default_str()
         ->check(CLI::Range(64, 1024));
@@ -192,13 +204,16 @@ void add_library_command(CLI::App& app, Report& report) {
             so2->emotion.empty() ? library::EmotionTrack{} : library::parse_emotion(so2->emotion);
         const auto lib = library::read_library(so2->library);
         const auto face = rig::load_rigged_face(so2->rig);
+        std::optional<rig::MouthParts> parts;
+        if (!so2->no_parts) parts = produce::bundled_mouth_parts(face, samples_dir());
         const auto sheet_image = produce::library_sheet(
             lib,
             face,
             so2->what == "visemes" ? produce::SheetContent::Visemes : produce::SheetContent::Emotions,
             mood,
             so2->size,
-            so2->columns);
+            so2->columns,
+            parts ? &*parts : nullptr);
         render::write_png(so2->out, sheet_image.image);
         report.summary = {{"command", "library sheet"},
                           {"output", so2->out},

@@ -35,7 +35,7 @@ CLI::App& subcommand_group(CLI::App& app, const std::string& name, const std::st
     return *group;
 }
 
-Activations parse_set(const std::string& spec, const rig::Rig& rig) {
+Activations parse_set(const std::string& spec, const rig::Rig& rig, Channels* channels) {
     Activations a;
     std::stringstream ss(spec);
     std::string item;
@@ -46,9 +46,17 @@ Activations parse_set(const std::string& spec, const rig::Rig& rig) {
             throw InvalidInput("--set: '" + item + "': expected name=value");
         const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
         const auto id = find_actuator(name);
-        if (!id) {
+        const auto eye = std::find(rig::kEyeActuatorNames.begin(), rig::kEyeActuatorNames.end(), name);
+        const auto tongue = std::find(rig::kTongueActuatorNames.begin(), rig::kTongueActuatorNames.end(), name);
+        const bool is_eye = channels && eye != rig::kEyeActuatorNames.end();
+        const bool is_tongue = channels && tongue != rig::kTongueActuatorNames.end();
+        if (!id && !is_eye && !is_tongue) {
             std::string names;
             for (auto n : kActuatorNames) names += (names.empty() ? "" : ", ") + std::string(n);
+            if (channels) {
+                for (auto n : rig::kEyeActuatorNames) names += ", " + std::string(n);
+                for (auto n : rig::kTongueActuatorNames) names += ", " + std::string(n);
+            }
             throw InvalidInput("--set: '" + name + "' is not a muscle (known: " + names + ")");
         }
         double v = 0;
@@ -60,12 +68,19 @@ Activations parse_set(const std::string& spec, const rig::Rig& rig) {
         }
         if (used != value.size() || value.empty() || !std::isfinite(v))
             throw InvalidInput("--set: " + name + ": '" + value + "' is not a number");
-        const auto r = rig.clamp(id->value);
+        const int k = is_eye ? static_cast<int>(eye - rig::kEyeActuatorNames.begin())
+                             : static_cast<int>(tongue - rig::kTongueActuatorNames.begin());
+        const std::array<double, 2> r = id         ? rig.clamp(id->value)
+                                         : is_tongue ? std::array<double, 2>{0.0, 1.0}
+                                         : k < rig::kCheekRaiseL ? rig::kBlinkRange
+                                                                 : rig::kCheekRaiseRange;
         if (v < r[0] || v > r[1]) {
             throw InvalidInput("--set: " + name + "=" + value + " is out of range [" + general(r[0]) +
                                ", " + general(r[1]) + "]");
         }
-        a[id->value] = v;
+        if (id) a[id->value] = v;
+        else if (is_eye) channels->eyes[static_cast<std::size_t>(k)] = v;
+        else channels->tongue[static_cast<std::size_t>(k)] = v;
     }
     return a;
 }

@@ -11,6 +11,8 @@
 
 #include "media/face_image.h"
 #include "rig/deform.h"
+#include "rig/eyelids.h"
+#include "rig/mouth_parts.h"
 #include "rig/measure.h"
 #include "rig/rig_io.h"
 
@@ -24,9 +26,17 @@ struct Report {
     int exit_code = 0;
 };
 
+//! The eyelid and cheek channels and the tongue postures a --set may name beside the muscles.
+struct Channels {
+    rig::EyeActivations eyes{};
+    rig::TongueActivations tongue{};
+};
+
 //! Parses "name=value,name=value" into contractions; checks each name and range against the rig.
+//! With `channels`, the eye channels (blink_l ...) and tongue postures (tongue_tip_up ...) are
+//! names too and go there.
 //! \throw oris::InvalidInput naming the entry ("--set: 'zygomatic_majr' is not a muscle ...").
-Activations parse_set(const std::string& spec, const rig::Rig& rig);
+Activations parse_set(const std::string& spec, const rig::Rig& rig, Channels* channels = nullptr);
 
 //! Lip dimensions in mm as JSON: {"width_mm": ..., ...}.
 nlohmann::ordered_json lip_mm_json(const LipDimensions& mm);

@@ -24,13 +24,22 @@ Activations set_on_top(Activations base, const Activations& set) {
 rig::LipMeasurement write_pose(const rig::RiggedFace& face,
                                const Activations& a,
                                const std::filesystem::path& out,
-                               const ImageRequest& image) {
+                               const ImageRequest& image,
+                               const PoseChannels& channels) {
     const rig::Deformer deformer(face.rig, face.mesh);
-    const auto posed = deformer.pose(a);
+    auto posed = deformer.pose(a);
+    if (std::any_of(channels.eyes.begin(), channels.eyes.end(), [](double c) { return c != 0; }))
+        rig::pose_eyelids(rig::make_eyelids(face.rig, face.mesh.positions, channels.parts), channels.eyes, posed);
     if (lower_extension(out) == ".png") {
         render::Renderer renderer(image.width, image.height, render::kStillSamples);
-        render::write_png(
-            out, media::render_face(renderer, face, posed, image.view, image.show_muscles));
+        if (channels.parts) {
+            const auto extra = media::extra_parts(
+                *channels.parts, rig::pose_mouth_parts(*channels.parts, deformer, a, channels.tongue));
+            render::write_png(
+                out, media::render_face(renderer, face, posed, image.view, image.show_muscles, &extra));
+        } else {
+            render::write_png(out, media::render_face(renderer, face, posed, image.view, image.show_muscles));
+        }
     } else {
         rig::write_mesh(out, face.mesh, posed);
     }

@@ -26,12 +26,22 @@ struct ImageRequest {
 //! `base` with every non-zero contraction of `set` put on top (`oris pose --library --set`).
 Activations set_on_top(Activations base, const Activations& set);
 
-//! Poses `face` with `a` and writes it to `out`: rendered as `image` for a .png name, else as a
-//! mesh (.obj, .ply, .off, .stl). Returns the posed lips measured against the rest face.
+//! What a posture sets beside the muscles: the eyelid and cheek channels, the tongue postures,
+//! and the mouth parts a picture draws (teeth, gums, tongue, eyes; none if null).
+struct PoseChannels {
+    rig::EyeActivations eyes{};
+    rig::TongueActivations tongue{};
+    const rig::MouthParts* parts = nullptr;
+};
+
+//! Poses `face` with `a` and the eyelid and cheek channels of `channels` and writes it to `out`:
+//! rendered as `image` for a .png name (with the mouth parts in their tongue posture, if given),
+//! else as a mesh (.obj, .ply, .off, .stl). Returns the posed lips measured against the rest face.
 rig::LipMeasurement write_pose(const rig::RiggedFace& face,
                                const Activations& a,
                                const std::filesystem::path& out,
-                               const ImageRequest& image);
+                               const ImageRequest& image,
+                               const PoseChannels& channels = {});
 
 //! The lips of `face` posed with `a`, measured against the rest face.
 rig::LipMeasurement measure_pose(const rig::RiggedFace& face, const Activations& a);

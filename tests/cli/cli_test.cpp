@@ -106,6 +106,26 @@ TEST(Cli, PoseRendersImagesInEveryView) {
     }
 }
 
+// --set names the eyelid, cheek and tongue channels too; a still draws the teeth, gums, tongue
+// and eyes unless --no-parts.
+TEST(Cli, PoseSetsTheEyeAndTongueChannelsAndDrawsTheMouthParts) {
+    auto bytes = [](const std::string& path) {
+        std::ifstream f(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(f), {});
+    };
+    const std::string with = (work() / "pose_parts.png").string(), without = (work() / "pose_no_parts.png").string(),
+                      shut = (work() / "pose_shut.png").string();
+    const std::string set = " --set jaw=0.6,tongue_low=1 --width 160 --height 120 -o ";
+    ASSERT_EQ(oris("pose --rig " + rig_path() + set + with).code, 0);
+    ASSERT_EQ(oris("pose --rig " + rig_path() + set + without + " --no-parts").code, 0);
+    ASSERT_EQ(oris("pose --rig " + rig_path() + " --set jaw=0.6,tongue_low=1,blink_l=1,blink_r=1 --width 160 --height 120 -o " + shut).code, 0);
+    EXPECT_NE(bytes(with), bytes(without)) << "the teeth and tongue are drawn";
+    EXPECT_NE(bytes(with), bytes(shut)) << "the lids close";
+    const auto r = oris("pose --rig " + rig_path() + " --set blink_l=2 -o " + with);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_NE(r.err.find("blink_l=2 is out of range [-0.3, 1]"), std::string::npos) << r.err;
+}
+
 TEST(Cli, PosesAVisemeWithAnEmotionFromALibrary) {
     // The paper's Figure 6: oris pose --library L --viseme ah --emotion happiness:0.7.
     const std::string lib = kSamples + "/mediapipe/starter_library.json";

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "library/posture.h"
+#include "library/tongue.h"
 #include "media/face_image.h"
 #include "media/plot.h"
 #include "produce/demo.h"
@@ -112,6 +113,58 @@ TEST(LibrarySheet, TilesAreLabelled) {
         EXPECT_EQ(differ, 0) << "viseme " << v << ": the label spills over the face";
     }
     expect_caption_strips(sheet.image, library::kVisemeCount, kColumns, kTile, kTile, "visemes");
+}
+
+// How many pixels two pictures of one size differ in.
+int differing_pixels(const render::Image& a, const render::Image& b) {
+    int n = 0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) n += pixel(a, x, y) != pixel(b, x, y) ? 1 : 0;
+    return n;
+}
+
+// A still with the mouth open shows its teeth and tongue: this many pixels at least differ from
+// the same still without them (a 160-pixel frame; the open mouth covers ~400).
+constexpr int kMinPartsPixels = 40;
+
+// `oris pose` and `oris library pose` stills draw the teeth, gums, tongue and eyes in the tongue
+// posture of the viseme, and the eyelid channels: the PNG write_pose writes is the picture
+// face_picture makes (the sheets' cells), and differs from the one without parts.
+TEST(PosePicture, DrawsTheMouthPartsAndTheEyelids) {
+    const auto& face = test::makehuman_face();
+    const auto& lib = test::makehuman_library();
+    const auto parts = bundled_mouth_parts(face, test::samples());
+    ASSERT_TRUE(parts.has_value());
+    const int code = library::viseme_index("th");
+    const Activations a = library::posture(lib, face.rig, code, {}, 1.0);
+    const auto dir = test::fresh_dir("pose_parts");
+    constexpr int kSize = 160;
+    const ImageRequest image{render::View::Front, false, kSize, kSize};
+    PoseChannels with;
+    with.parts = &*parts;
+    with.tongue = library::tongue_posture(code);
+    (void)write_pose(face, a, dir / "with.png", image, with);
+    (void)write_pose(face, a, dir / "without.png", image, {});
+    const auto got = render::read_png(dir / "with.png"), bare = render::read_png(dir / "without.png");
+    const rig::Deformer deformer(face.rig, face.mesh);
+    render::Renderer renderer(kSize, kSize, render::kStillSamples);
+    const auto want = face_picture(renderer, face, deformer, a, &*parts, with.tongue);
+    EXPECT_EQ(differing_pixels(got, want), 0) << "write_pose draws what the sheets draw";
+    EXPECT_GT(differing_pixels(got, bare), kMinPartsPixels) << "the teeth and tongue show";
+    // the eyelid channels: a blink shuts the eyes in the still
+    PoseChannels shut = with;
+    shut.eyes[rig::kBlinkL] = shut.eyes[rig::kBlinkR] = 1.0;
+    (void)write_pose(face, a, dir / "shut.png", image, shut);
+    EXPECT_GT(differing_pixels(render::read_png(dir / "shut.png"), got), kMinPartsPixels) << "the lids close";
+    // a library sheet with the parts draws each cell as face_picture does
+    const auto sheet = library_sheet(lib, face, SheetContent::Visemes, {}, 64, 8, &*parts);
+    render::Renderer small(64, 64, render::kStillSamples);
+    const auto cell = face_picture(small, face, deformer, a, &*parts, with.tongue);
+    const auto [ox, oy] = media::labelled_cell_origin(code, 8, 64, 64);
+    int differ = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) differ += pixel(sheet.image, ox + x, oy + y) != pixel(cell, x, y) ? 1 : 0;
+    EXPECT_EQ(differ, 0) << "the th cell has its teeth and tongue";
 }
 
 TEST(LibrarySheet, EmotionsMakeTwoRowsOfThree) {

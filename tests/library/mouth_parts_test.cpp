@@ -1,11 +1,13 @@
 // Teeth, gums, tongue and eyes on every bundled face (rig/mouth_parts.h with the library's
 // starter visemes and tongue postures): no lip or skin vertex inside a tooth at rest or in any
 // starter viseme (signed distance), the lower teeth turn with the jaw exactly, /th/ puts the
-// tongue tip between the incisors, /f/ the lower lip against the upper incisors, the eyes look
+// tongue tip between the incisors, /f/ the lower lip against the upper incisors (covering their
+// edge, its surface within ~3 mm, or a lip sheet within half a lip's thickness), the eyes look
 // ahead.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -23,11 +25,17 @@ namespace {
 constexpr double kExactMm = 1e-9;
 // "Between the incisors": within this many mm of the span between the two incisor edges.
 constexpr double kBetweenToleranceMm = 1.0;
-// "Against": the lower lip's surface comes within this fraction of the face scale of the upper
-// incisor edge. The goal is ~3 mm (MakeHuman: 2.6 mm); the MediaPipe mask's /f/ keeps its lower
-// lip 5.1 mm away (in front of the teeth: no actuator of the rig draws the lower lip back), so
-// the bound is 0.06 s (5.3 mm there) until the /f v/ recipe or a lip-retracting actuator closes it.
-constexpr double kContactFraction = 0.06;
+// "Against" (/f v/): the lower lip covers the upper incisor edge (its top, P66, no lower than the
+// edge less kCoverToleranceMm) and its surface comes within this fraction of the face scale of the
+// edge (~3.1 mm at s = 89 mm) on a face whose lips are modelled as volumes (a mouth interior behind
+// them: MakeHuman, ICT).
+constexpr double kContactFraction = 0.035;
+// A face whose lips are one sheet (no mouth interior: the MediaPipe mask) has only the lips' outer
+// skin, so the edge rests against the lip's unmodelled back: it must lie behind the sheet by no
+// more than this fraction of the face scale (~6.2 mm), half an adult lower lip's soft-tissue
+// thickness (over 12 mm at labrale inferius).
+constexpr double kSheetLipThicknessFraction = 0.07;
+constexpr double kCoverToleranceMm = 0.5;
 
 struct Placed {
     const test::Face* face;
@@ -63,7 +71,7 @@ TEST(MouthParts, AssetHasEveryPartAndTheLandmarks) {
 }
 
 TEST(MouthParts, LowerTeethFollowTheJawExactly) {
-    for (const auto& name : test::face_names()) {
+    for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
         const auto& p = placed(name);
         const auto& jaw = p.face->rig().jaw;
@@ -88,7 +96,7 @@ TEST(MouthParts, LowerTeethFollowTheJawExactly) {
 }
 
 TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
-    for (const auto& name : test::face_names()) {
+    for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
         const auto& p = placed(name);
         const auto rest = rig::lip_clearance(p.parts, p.parts.rest, p.face->rig(), p.face->mesh().positions);
@@ -104,7 +112,7 @@ TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
 }
 
 TEST(MouthParts, ThPutsTheTongueTipBetweenTheIncisors) {
-    for (const auto& name : test::face_names()) {
+    for (const auto& name : test::rig_face_names()) {
         for (const char* c : {"th", "dh"}) {
             SCOPED_TRACE(name + " " + c);
             const auto& p = placed(name);
@@ -128,7 +136,7 @@ TEST(MouthParts, ThPutsTheTongueTipBetweenTheIncisors) {
 }
 
 TEST(MouthParts, FPutsTheLowerLipAgainstTheUpperIncisors) {
-    for (const auto& name : test::face_names()) {
+    for (const auto& name : test::rig_face_names()) {
         for (const char* c : {"f", "v"}) {
             SCOPED_TRACE(name + " " + c);
             const auto& p = placed(name);
@@ -149,8 +157,15 @@ TEST(MouthParts, FPutsTheLowerLipAgainstTheUpperIncisors) {
             ASSERT_FALSE(lip.triangles.empty());
             const double nearest = std::abs(rig::signed_distance_to_parts(lip, face, rig::PartKind::LowerMouth,
                                                                           p.parts.upper_incisor_edge));
-            std::printf("%s %s: lower lip %.2f mm from the upper incisor edge\n", name.c_str(), c, nearest);
-            EXPECT_LE(nearest, kContactFraction * rig.face_scale_mm) << "lower lip to the upper incisor edge";
+            const bool sheet = std::none_of(rig.labels.region.begin(), rig.labels.region.end(),
+                                            [](unsigned char r) { return r == 2; });
+            const double bound = (sheet ? kSheetLipThicknessFraction : kContactFraction) * rig.face_scale_mm;
+            const double cover = glm::dot(face[static_cast<std::size_t>(rig.landmarks[66])] - p.parts.upper_incisor_edge,
+                                          rig.frame.y);
+            std::printf("%s %s: lower lip %.2f mm from the upper incisor edge (bound %.2f, %s), its top %.2f mm above it\n",
+                        name.c_str(), c, nearest, bound, sheet ? "lip sheet" : "lip volume", cover);
+            EXPECT_LE(nearest, bound) << "lower lip to the upper incisor edge";
+            EXPECT_GE(cover, -kCoverToleranceMm) << "the lower lip covers the incisor edge";
             const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
             EXPECT_GE(rig::lip_clearance(p.parts, parts, rig, face).mm, 0.0) << "and not through it";
         }
@@ -175,7 +190,7 @@ TEST(MouthParts, TonguePosturesAreLinear) {
 }
 
 TEST(MouthParts, EyesLookAhead) {
-    for (const auto& name : test::face_names()) {
+    for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
         const auto& p = placed(name);
         for (const bool left : {true, false}) {

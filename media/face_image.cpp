@@ -89,11 +89,12 @@ std::pair<render::RenderMesh, render::RenderOptions> face_scene(const rig::Rigge
     rm.lip_border_mm = lip_border_distances(face);
     double backdrop_depth = 0.14 * face.rig.face_scale_mm;  // behind the lip centre, mm
     if (parts != nullptr) {
-        // the parts replace a modelled mouth cavity (its wedges would stand in front of the
-        // teeth); the backdrop disc goes behind the tongue instead
+        // the parts replace a modelled mouth cavity: every triangle touching it goes (those that
+        // join it to the lip line stretch into wedges in front of the tongue when the jaw opens);
+        // the backdrop disc goes behind the tongue instead
         const auto& region = face.rig.labels.region;
         std::erase_if(rm.triangles, [&](const std::array<int, 3>& t) {
-            return region[static_cast<std::size_t>(t[0])] == 2 && region[static_cast<std::size_t>(t[1])] == 2 &&
+            return region[static_cast<std::size_t>(t[0])] == 2 || region[static_cast<std::size_t>(t[1])] == 2 ||
                    region[static_cast<std::size_t>(t[2])] == 2;
         });
         for (std::size_t i = 0; i < parts->positions.size(); ++i)

@@ -1,5 +1,7 @@
 #include "rig/mouth_parts.h"
 
+#include <numbers>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -23,6 +25,9 @@ constexpr double kPlacementClearanceMm = 2 * kLipClearanceMm;
 constexpr double kCheckRadiusFraction = 0.6;
 // The incisors are the teeth within this many face scales of the midline.
 constexpr double kIncisorHalfWidthFraction = 0.04;
+// The iris seen through the cornea: a cap of this half-angle about the gaze, seen from the
+// eyeball's centre (an adult iris is ~11.8 mm across on a ~24 mm eyeball: asin(5.9 / 12)).
+constexpr double kIrisHalfAngleDeg = 29.5;
 
 // Tongue postures, in face scales (s ~ 90 mm): the alveolar ridge stands about 10 mm above and
 // 8 mm behind the upper incisor edge; the back of the tongue rises ~8 mm to the palate for
@@ -286,29 +291,28 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
             parts.rest[i] = 0.5 * (T(c0) + T(c1)) + from_frame(fr, e * (p - 0.5 * (A(c0) + A(c1))));
         }
     }
-    // The asset's sclera is the whole eyeball, its front a clear cornea over the iris: drop the
-    // sclera triangles in front of the iris so that the iris shows.
+    // The asset's sclera is the whole eyeball, its front a clear cornea; under it the iris mesh is
+    // a second, inner ball (its vertices face every way), untextured here: drop the sclera
+    // triangles over the iris cap (kIrisHalfAngleDeg about the gaze, from the eyeball's centre,
+    // the middle of the sclera's bounds) so that the iris shows there and white sclera round it.
+    const double iris_cone = std::cos(kIrisHalfAngleDeg * std::numbers::pi / 180);
     for (const int side : {1, -1}) {
-        glm::dvec3 centre(0.0), iris(0.0);
+        glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity()), iris(0.0);
         int ns = 0, ni = 0;
         for (std::size_t i = 0; i < parts.rest.size(); ++i) {
             if (asset.side[i] != side) continue;
-            if (parts.kind[i] == PartKind::Sclera) centre += parts.rest[i], ++ns;
+            if (parts.kind[i] == PartKind::Sclera) lo = glm::min(lo, parts.rest[i]), hi = glm::max(hi, parts.rest[i]), ++ns;
             if (parts.kind[i] == PartKind::Iris) iris += parts.rest[i], ++ni;
         }
         if (ns == 0 || ni == 0) continue;
-        centre /= double(ns);
+        const glm::dvec3 centre = 0.5 * (lo + hi);
         const glm::dvec3 gaze = glm::normalize(iris / double(ni) - centre);
-        double cone = 1.0;  // the smallest cosine between the gaze and an iris vertex
-        for (std::size_t i = 0; i < parts.rest.size(); ++i)
-            if (asset.side[i] == side && parts.kind[i] == PartKind::Iris)
-                cone = std::min(cone, glm::dot(glm::normalize(parts.rest[i] - centre), gaze));
         std::erase_if(parts.triangles, [&](const std::array<int, 3>& t) {
             const auto a = static_cast<std::size_t>(t[0]);
             if (asset.side[a] != side || parts.kind[a] != PartKind::Sclera) return false;
             const glm::dvec3 m = (parts.rest[a] + parts.rest[static_cast<std::size_t>(t[1])] +
                                   parts.rest[static_cast<std::size_t>(t[2])]) / 3.0;
-            return glm::dot(glm::normalize(m - centre), gaze) > cone;
+            return glm::dot(glm::normalize(m - centre), gaze) > iris_cone;
         });
     }
     // the upper incisor edge onto the teeth line

@@ -208,6 +208,26 @@ TEST(MouthParts, EyesLookAhead) {
             ASSERT_GT(ni, 0);
             const glm::dvec3 gaze = glm::normalize(iris / double(ni) - sclera / double(ns));
             EXPECT_GT(glm::dot(gaze, fr.z), 0.95) << (left ? "left" : "right") << " eye";
+            // the white shows round the iris: seen from the front, the sclera triangles left cover
+            // a ring about the gaze but not its middle (the iris cap, ~30 degrees, is open)
+            glm::dvec3 lo(1e300), hi(-1e300);
+            for (std::size_t i = 0; i < p.parts.rest.size(); ++i)
+                if (p.parts.kind[i] == rig::PartKind::Sclera && side * glm::dot(p.parts.rest[i] - fr.origin, fr.x) > 0)
+                    lo = glm::min(lo, p.parts.rest[i]), hi = glm::max(hi, p.parts.rest[i]);
+            const glm::dvec3 centre = 0.5 * (lo + hi);
+            double nearest_deg = 180;
+            bool ring = false;
+            for (const auto& t : p.parts.triangles) {
+                if (p.parts.kind[static_cast<std::size_t>(t[0])] != rig::PartKind::Sclera) continue;
+                const glm::dvec3 m = (p.parts.rest[static_cast<std::size_t>(t[0])] + p.parts.rest[static_cast<std::size_t>(t[1])] +
+                                      p.parts.rest[static_cast<std::size_t>(t[2])]) / 3.0;
+                if (side * glm::dot(m - fr.origin, fr.x) <= 0) continue;
+                const double deg = std::acos(std::clamp(glm::dot(glm::normalize(m - centre), gaze), -1.0, 1.0)) * 180 / M_PI;
+                nearest_deg = std::min(nearest_deg, deg);
+                ring = ring || deg < 45;
+            }
+            EXPECT_GT(nearest_deg, 20.0) << "the iris is open to view";
+            EXPECT_TRUE(ring) << "sclera round the iris";
         }
     }
 }

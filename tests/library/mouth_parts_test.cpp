@@ -111,6 +111,38 @@ TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
     }
 }
 
+// The tongue never passes through the lips: at rest and in every starter viseme (each with its
+// tongue posture), no lip or skin vertex near the mouth lies inside the tongue and mouth floor by
+// more than the soft contact of a tongue pressing the lip's inner surface (kTongueContactMm) on a
+// face whose lips are volumes, or at all on a one-sheet face (there any contact is through it).
+// /th dh/ press 1.2 mm into the lower lip's inner surface on MakeHuman and ICT (lips ~10 mm thick).
+constexpr double kTongueContactMm = 1.5;
+TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
+    for (const auto& name : test::rig_face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        const auto& rig = p.face->rig();
+        const double radius = 0.6 * rig.face_scale_mm;  // the mouth's neighbourhood
+        for (int v = -1; v < kVisemeCount; ++v) {
+            const Activations a = v < 0 ? Activations{} : p.starter.visemes[static_cast<std::size_t>(v)].contractions;
+            const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, v < 0 ? rig::TongueActivations{} : tongue_posture(v));
+            const auto face = p.face->deformer->pose(a);
+            double worst = 1e300;
+            int at = -1;
+            for (std::size_t i = 0; i < face.size(); ++i) {
+                const auto r = rig.labels.region[i];
+                if ((r != 0 && r != 1) || glm::length(face[i] - rig.orbicularis.centre) > radius) continue;
+                const double d = rig::signed_distance_to_parts(p.parts, parts, rig::PartKind::LowerMouth, face[i]);
+                if (d < worst) worst = d, at = static_cast<int>(i);
+            }
+            const bool sheet = std::none_of(rig.labels.region.begin(), rig.labels.region.end(),
+                                            [](unsigned char r) { return r == 2; });
+            EXPECT_GE(worst, sheet ? 0.0 : -kTongueContactMm) << (v < 0 ? std::string("rest") : std::string(kVisemeCodes[static_cast<std::size_t>(v)]))
+                                  << ": face vertex " << at << " is " << -worst << " mm inside the tongue";
+        }
+    }
+}
+
 TEST(MouthParts, ThPutsTheTongueTipBetweenTheIncisors) {
     for (const auto& name : test::rig_face_names()) {
         for (const char* c : {"th", "dh"}) {

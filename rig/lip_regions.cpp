@@ -146,8 +146,8 @@ namespace {
 
 // The lips (region 1): the surface bounded by the vermilion border (docs/model.md 2.4, 7), grown
 // along the mesh from the lip line and the outer-lip landmarks (on the curve) through the
-// vertices that lie inside the border curve in the face plane and no deeper than
-// kLipDepthFraction behind P62, then cleaned: a vertex in no all-lip triangle (a spike or a
+// vertices that lie inside the border curve in the face plane (or on it within the tolerance,
+// at the depth of the border) and no deeper than kLipDepthFraction behind P62, then cleaned: a vertex in no all-lip triangle (a spike or a
 // one-vertex strip) is dropped, a skin vertex inside the curve whose neighbours are all lip (a
 // hole) is filled, and only the pieces that hold a seed are kept.
 void label_lips(const Mesh& mesh,
@@ -159,6 +159,7 @@ void label_lips(const Mesh& mesh,
                 std::vector<unsigned char>& region) {
     const std::size_t n = mesh.positions.size();
     const auto border = vermilion_border(mesh, lm, frame);
+    const double tol = kLipBorderToleranceFraction * s;
     const glm::dvec3 front = mesh.positions[static_cast<std::size_t>(lm[lm68::kInnerTop])];
     std::vector<char> seed(n, 0), candidate(n, 0), lip(n, 0);
     for (const auto* arc : {&line.upper, &line.lower})
@@ -168,9 +169,21 @@ void label_lips(const Mesh& mesh,
         if (region[v] != 0) continue;  // never the interior or the eyes
         const glm::dvec2 p = in_plane(frame, mesh.positions[v]);
         const bool deep = glm::dot(mesh.positions[v] - front, frame.z) < -kLipDepthFraction * s;
-        // strictly inside: a vertex just outside the curve is skin (below P57 it is the lower
-        // lip's underside, which turns forward when the jaw opens); the seeds are on it
-        candidate[v] = !deep && inside_loop(p, border);
+        // inside, or on the curve within the tolerance (a coarse mesh's contour vertices between
+        // the landmarks: MediaPipe's lie up to 0.46 mm outside it) if as far forward as the
+        // nearest border landmark: just outside the curve below P57, 4 mm behind it, is the
+        // lower lip's underside, which turns forward when the jaw opens
+        bool in = inside_loop(p, border);
+        if (!in && !deep && distance_to_loop(p, border) <= tol) {
+            int nearest = 48;
+            for (int q = 49; q <= 59; ++q)
+                if (glm::length(p - in_plane(frame, mesh.positions[static_cast<std::size_t>(lm[q])])) <
+                    glm::length(p - in_plane(frame, mesh.positions[static_cast<std::size_t>(lm[nearest])])))
+                    nearest = q;
+            in = glm::dot(mesh.positions[v] - mesh.positions[static_cast<std::size_t>(lm[nearest])], frame.z) >
+                 -kLipBandDepthFraction * s;
+        }
+        candidate[v] = !deep && in;
     }
     const auto tris = triangulate(mesh);
     std::vector<std::vector<int>> vtris(n);

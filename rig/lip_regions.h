@@ -34,6 +34,9 @@ std::vector<LipCutVertex> cut_lip_line(Mesh& mesh, LipLine& line, Landmarks& lm,
 //! The lip region's border: lip vertices lie inside it in the face plane, or within this fraction
 //! of the face scale outside it (the landmarks themselves are on it).
 inline constexpr double kLipBorderToleranceFraction = 0.005;
+//! ... a vertex outside the curve within that tolerance is lip only if no farther behind the
+//! nearest outer-lip landmark than this fraction of the face scale (not the lip's underside).
+inline constexpr double kLipBandDepthFraction = 0.02;
 //! The lips reach this fraction of the face scale behind the inner upper lip P62, where they wrap
 //! back at the corners (MakeHuman: to 0.16 s); the lip colour too.
 inline constexpr double kLipDepthFraction = 0.2;

@@ -35,6 +35,10 @@ constexpr double kIrisHalfAngleDeg = 29.5;
 constexpr double kRidgeAboveEdge = 0.11, kRidgeBehindEdge = 0.09;
 // /th/: the tip a little past the incisor edges (the jaw's turn takes it back again).
 constexpr double kDentalPast = 0.09;
+// /th/ moves the tongue's blade, not the floor of the mouth under it: the forward reach fades from
+// full within kDentalBladeDepth face scales below the tip to none kDentalFloorDepth below it (the
+// floor pushed forward with the tip would pass through the lower lip's inner surface).
+constexpr double kDentalBladeDepth = 0.05, kDentalFloorDepth = 0.15;
 constexpr double kBackRaise = 0.09, kLowDrop = 0.05, kLowBack = 0.015;
 // The tongue body: lower-mouth vertices at least this far (horizontally) from every lower tooth.
 constexpr double kTongueInner = 0.02, kTongueOuter = 0.06;
@@ -378,13 +382,15 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
     const glm::dvec3 ridge = parts.upper_incisor_edge + kRidgeAboveEdge * s * fr.y - kRidgeBehindEdge * s * fr.z;
     const glm::dvec3 dental = 0.5 * (parts.upper_incisor_edge + parts.lower_incisor_edge) + kDentalPast * s * fr.z;
     const double length = std::max(tip_z - back_z, 1e-6);
+    const double tip_y = glm::dot(tip, fr.y);
     for (std::size_t i = 0; i < parts.rest.size(); ++i) {
         if (body[i] <= 0) continue;
         const double u = (glm::dot(parts.rest[i], fr.z) - back_z) / length;  // 0 back, 1 tip
         const double front = smoothstep(0.3, 0.95, u), rear = 1 - smoothstep(0.25, 0.7, u);
+        const double blade = smoothstep(-kDentalFloorDepth * s, -kDentalBladeDepth * s, glm::dot(parts.rest[i], fr.y) - tip_y);
         const std::array<glm::dvec3, kTongueActuatorCount> d = {
             body[i] * front * (ridge - tip),
-            body[i] * front * (dental - tip),
+            body[i] * front * blade * (dental - tip),
             body[i] * rear * kBackRaise * s * fr.y,
             body[i] * (-kLowDrop * s * fr.y - kLowBack * s * fr.z),
         };

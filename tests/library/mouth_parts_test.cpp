@@ -113,10 +113,11 @@ TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
 
 // The tongue never passes through the lips: at rest and in every starter viseme (each with its
 // tongue posture), no lip or skin vertex near the mouth lies inside the tongue and mouth floor by
-// more than the soft contact of a tongue pressing the lip's inner surface (kTongueContactMm) on a
-// face whose lips are volumes, or at all on a one-sheet face (there any contact is through it).
-// /th dh/ press 1.2 mm into the lower lip's inner surface on MakeHuman and ICT (lips ~10 mm thick).
-constexpr double kTongueContactMm = 1.5;
+// more than a touch (kTongueContactMm, a fifth of a millimetre of soft contact), on every face.
+// /th dh dz/ came nearest: the tongue's blade clears the lower lip's inner surface by 0.39 mm on
+// MakeHuman and 0.20 mm on ICT (before the floor of the mouth stayed put for /th/ it pushed
+// 1.2 mm into it).
+constexpr double kTongueContactMm = 0.2;
 TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
     for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
@@ -135,9 +136,7 @@ TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
                 const double d = rig::signed_distance_to_parts(p.parts, parts, rig::PartKind::LowerMouth, face[i]);
                 if (d < worst) worst = d, at = static_cast<int>(i);
             }
-            const bool sheet = std::none_of(rig.labels.region.begin(), rig.labels.region.end(),
-                                            [](unsigned char r) { return r == 2; });
-            EXPECT_GE(worst, sheet ? 0.0 : -kTongueContactMm) << (v < 0 ? std::string("rest") : std::string(kVisemeCodes[static_cast<std::size_t>(v)]))
+            EXPECT_GE(worst, -kTongueContactMm) << (v < 0 ? std::string("rest") : std::string(kVisemeCodes[static_cast<std::size_t>(v)]))
                                   << ": face vertex " << at << " is " << -worst << " mm inside the tongue";
         }
     }

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string_view>
@@ -103,6 +104,193 @@ bool has_off_comments(const std::filesystem::path& file) {
     return false;
 }
 
+// A PLY file checked before OpenMesh sees it, which trusts the header: it loops for ever on an
+// `element` line without a count and dereferences a missing element when a `property` comes
+// before any `element` (fuzz_mesh_ply; tests/data/fuzz/mesh_ply/). The header must be the PLY
+// grammar exactly (`ply`, one `format` line, `element NAME COUNT` each followed by its
+// `property` lines, `end_header`; printable text only), and a binary body must hold what the
+// header declares: each element's fixed-size properties and each list's count and entries,
+// walked through the file, so a cut or inflated file is refused naming the element it ends in.
+void check_ply(const std::filesystem::path& file, const std::string& name) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) return;  // OpenMesh reports it
+    struct Property {
+        int size = 0;        // bytes of the value (a list's entries)
+        int count_size = 0;  // a list's count, 0 for a single value
+        bool count_signed = false;
+    };
+    struct Element {
+        std::string name;
+        double count = 0;
+        int line = 0;
+        std::vector<Property> properties;
+    };
+    auto bad = [&](int line_no, const std::string& what) {
+        throw InvalidInput(name + ":" + std::to_string(line_no) + ": PLY header: " + what);
+    };
+    // bytes of a PLY scalar type, 0 if `t` is none
+    const auto type_size = [](const std::string& t) {
+        static const std::map<std::string, int> sizes = {
+            {"char", 1},   {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2},   {"ushort", 2},
+            {"int16", 2},  {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
+            {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+        const auto it = sizes.find(t);
+        return it == sizes.end() ? 0 : it->second;
+    };
+    const auto is_integer_type = [](const std::string& t) {
+        return t != "float" && t != "float32" && t != "double" && t != "float64";
+    };
+    constexpr int kMaxHeaderLines = 1000;
+    std::vector<Element> elements;
+    std::string format;
+    std::string line;
+    int line_no = 0;
+    bool ended = false;
+    while (!ended && std::getline(in, line)) {
+        ++line_no;
+        if (line_no > kMaxHeaderLines) bad(line_no, "no end_header in the first " + std::to_string(kMaxHeaderLines) + " lines");
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (line_no == 1) {
+            if (line != "ply") return;  // not a PLY file at all: OpenMesh refuses it (IoError)
+            continue;
+        }
+        std::istringstream ss(line);
+        std::string tag;
+        ss >> tag;
+        const bool free_text = tag == "comment" || tag == "obj_info";
+        for (const char c : line) {
+            const auto u = static_cast<unsigned char>(c);
+            // control bytes (a binary body where the header should be); UTF-8 only in comments
+            if ((u < 0x20 && c != '\t') || u == 0x7f || (u >= 0x80 && !free_text))
+                bad(line_no, "a byte 0x" + [u] {
+                    char b[3];
+                    std::snprintf(b, sizeof b, "%02x", u);
+                    return std::string(b);
+                }() + " in the header (expected a line of text)");
+        }
+        std::string rest;
+        if (tag == "end_header") {
+            if (ss >> rest) bad(line_no, "expected 'end_header' alone on its line");
+            ended = true;
+        } else if (tag == "format") {
+            std::string version;
+            if (line_no != 2) bad(line_no, "the format line must be the second line");
+            if (!(ss >> format >> version) || (format != "ascii" && format != "binary_little_endian" &&
+                                               format != "binary_big_endian") ||
+                (version != "1.0" && version != "1") || (ss >> rest))
+                bad(line_no, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+        } else if (free_text || tag.empty()) {
+            continue;
+        } else if (format.empty()) {
+            bad(line_no, "expected the format line ('format ascii 1.0') before '" + tag.substr(0, 40) + "'");
+        } else if (tag == "element") {
+            Element e;
+            e.line = line_no;
+            std::string count;
+            if (!(ss >> e.name >> count) || (ss >> rest)) bad(line_no, "expected 'element NAME COUNT'");
+            char* stop = nullptr;
+            e.count = std::strtod(count.c_str(), &stop);
+            if (*stop != '\0' || !(e.count >= 0) || e.count != std::floor(e.count))
+                bad(line_no, "element " + e.name.substr(0, 40) + ": count '" + count.substr(0, 40) +
+                                 "' is not a whole number");
+            if (e.count > static_cast<double>(std::numeric_limits<std::uint32_t>::max()))
+                bad(line_no, "element " + e.name.substr(0, 40) + ": count " + count.substr(0, 40) + " is too large");
+            for (const auto& other : elements)
+                if (other.name == e.name) bad(line_no, "element '" + e.name.substr(0, 40) + "' declared twice");
+            if (e.name == "vertex") check_limit(Limit::MeshVertices, e.count, name);
+            if (e.name == "face") check_limit(Limit::MeshFaces, e.count, name);
+            elements.push_back(std::move(e));
+        } else if (tag == "property") {
+            if (elements.empty()) bad(line_no, "a property before any element");
+            std::string type, count_type, value_type, prop_name;
+            Property p;
+            if (!(ss >> type)) bad(line_no, "expected 'property TYPE NAME'");
+            if (type == "list") {
+                if (!(ss >> count_type >> value_type >> prop_name) || (ss >> rest) || !type_size(count_type) ||
+                    !type_size(value_type))
+                    bad(line_no, "expected 'property list COUNT_TYPE TYPE NAME'");
+                if (!is_integer_type(count_type))
+                    bad(line_no, "the count of list '" + prop_name.substr(0, 40) + "' must be an integer type, not " +
+                                     count_type);
+                p.count_size = type_size(count_type);
+                p.count_signed = count_type == "char" || count_type == "int8" || count_type == "short" ||
+                                 count_type == "int16" || count_type == "int" || count_type == "int32";
+                p.size = type_size(value_type);
+            } else {
+                if (!(ss >> prop_name) || (ss >> rest) || !type_size(type))
+                    bad(line_no, "expected 'property TYPE NAME' with TYPE one of char, uchar, short, ushort, int, "
+                                 "uint, float, double (or int8 ... float64)");
+                p.size = type_size(type);
+            }
+            elements.back().properties.push_back(p);
+        } else {
+            bad(line_no, "unknown keyword '" + tag.substr(0, 40) + "'");
+        }
+    }
+    if (line_no == 0) return;  // empty: OpenMesh reports it
+    if (!ended) bad(line_no, "no end_header");
+    if (format.empty()) bad(line_no, "no format line");
+    for (const auto& e : elements)
+        if (e.count > 0 && e.properties.empty())
+            bad(e.line, "element " + e.name.substr(0, 40) + " has no properties");
+    if (format == "ascii") return;  // OpenMesh reads text values one by one and stops at the end
+
+    // The binary body, element by element: fixed-size elements are skipped by arithmetic, those
+    // with lists are walked reading each list's count.
+    const std::streamoff body = in.tellg();
+    std::error_code ec;
+    const auto size = static_cast<double>(std::filesystem::file_size(file, ec));
+    if (ec || body < 0) return;
+    const bool big_endian = format == "binary_big_endian";
+    double at = static_cast<double>(body);
+    auto cut = [&](const Element& e, double item) {
+        throw InvalidInput(name + ": binary PLY is cut short: element " + e.name.substr(0, 40) + " (line " +
+                           std::to_string(e.line) + ") declares " + std::to_string(static_cast<long long>(e.count)) +
+                           " items but the file ends in item " + std::to_string(static_cast<long long>(item)) + " (" +
+                           std::to_string(static_cast<long long>(size)) + " bytes)");
+    };
+    for (const auto& e : elements) {
+        double fixed = 0;
+        bool lists = false;
+        for (const auto& p : e.properties) {
+            if (p.count_size) lists = true;
+            else fixed += p.size;
+        }
+        if (!lists) {
+            if (at + fixed * e.count > size) cut(e, std::floor((size - at) / fixed));
+            at += fixed * e.count;
+            continue;
+        }
+        // walked in order: `at` is where the stream is, bytes before the next count are skipped
+        in.clear();
+        in.seekg(static_cast<std::streamoff>(at));
+        for (double item = 0; item < e.count; ++item) {
+            for (const auto& p : e.properties) {
+                if (!p.count_size) {
+                    at += p.size;
+                    in.ignore(p.size);
+                    continue;
+                }
+                unsigned char b[4] = {};
+                if (at + p.count_size > size || !in.read(reinterpret_cast<char*>(b), p.count_size)) cut(e, item);
+                std::uint32_t u = 0;
+                for (int k = 0; k < p.count_size; ++k)
+                    u |= static_cast<std::uint32_t>(b[big_endian ? p.count_size - 1 - k : k]) << (8 * k);
+                double n = u;
+                if (p.count_signed && ((u >> (8 * p.count_size - 1)) & 1u)) n -= std::ldexp(1.0, 8 * p.count_size);
+                if (n < 0)
+                    throw InvalidInput(name + ": binary PLY: element " + e.name.substr(0, 40) + " item " +
+                                       std::to_string(static_cast<long long>(item)) + ": a list of " +
+                                       std::to_string(static_cast<long long>(n)) + " entries");
+                at += p.count_size + n * p.size;
+                if (at > size) cut(e, item);
+                in.ignore(static_cast<std::streamsize>(n * p.size));
+            }
+            if (at > size) cut(e, item);
+        }
+    }
+}
+
 // The vertex and face counts a PLY, OFF or binary STL header declares, checked against the limits
 // before OpenMesh reserves room for them (a header may declare billions).
 void check_declared_counts(const std::filesystem::path& file, const std::string& name, const std::string& ext) {
@@ -113,55 +301,7 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
         check_limit(Limit::MeshFaces, faces, name);
     };
     if (ext == ".ply") {
-        // The header is checked line by line: OpenMesh's PLY reader loops for ever on some
-        // malformed headers (an `element` line without a count; fuzz_mesh_ply).
-        auto bad = [&](int line_no, const std::string& what) {
-            throw InvalidInput(name + ":" + std::to_string(line_no) + ": PLY header: " + what);
-        };
-        const auto is_type = [](const std::string& t) {
-            for (const char* k : {"char", "uchar", "short", "ushort", "int", "uint", "float", "double", "int8",
-                                  "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"})
-                if (t == k) return true;
-            return false;
-        };
-        std::string line;
-        int line_no = 0;
-        bool ended = false;
-        while (!ended && line_no < 1000 && std::getline(in, line)) {
-            ++line_no;
-            if (!line.empty() && line.back() == '\r') line.pop_back();
-            std::istringstream ss(line);
-            std::string tag;
-            ss >> tag;
-            if (line_no == 1) {
-                if (tag != "ply") return;  // not a PLY file at all: OpenMesh refuses it (IoError)
-                continue;
-            }
-            if (tag == "end_header") {
-                ended = true;
-            } else if (tag == "format") {
-                std::string f, version;
-                if (!(ss >> f >> version) || (f != "ascii" && f != "binary_little_endian" && f != "binary_big_endian"))
-                    bad(line_no, "expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-            } else if (tag == "element") {
-                std::string element, rest;
-                double count = 0;
-                if (!(ss >> element >> count) || count < 0 || (ss >> rest))
-                    bad(line_no, "expected 'element NAME COUNT'");
-                if (element == "vertex") check(count, 0);
-                if (element == "face") check(0, count);
-            } else if (tag == "property") {
-                std::string type, a, b, prop_name;
-                if (!(ss >> type)) bad(line_no, "expected 'property TYPE NAME'");
-                const bool ok = type == "list" ? (ss >> a >> b >> prop_name) && is_type(a) && is_type(b)
-                                               : (ss >> prop_name) && is_type(type);
-                if (!ok) bad(line_no, "expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
-            } else if (tag != "comment" && tag != "obj_info" && !tag.empty()) {
-                bad(line_no, "unknown keyword '" + tag.substr(0, 40) + "'");
-            }
-        }
-        if (line_no == 0) return;  // empty: OpenMesh reports it
-        if (!ended) bad(line_no, "no end_header");
+        check_ply(file, name);
     } else if (ext == ".off") {
         // OpenMesh's OFF reader misreads anything irregular (a comment line is taken for data, a
         // bad header takes seconds to refuse): the header is checked here, and comments are

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 
@@ -114,6 +116,72 @@ TEST(MeshErrors, BadFilesNameTheFileAndTheProblem) {
                "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
                "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n");
     EXPECT_ANY_THROW(read_mesh(d / "truncated.ply", parse_unit("cm")));
+}
+
+// PLY files OpenMesh's reader trusts to its cost are refused before it sees them, naming the file
+// and the header line or the element the body ends in; valid ASCII, little- and big-endian
+// files with lists still read.
+TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
+    const auto d = tmp_dir();
+    const std::string head = "ply\nformat binary_little_endian 1.0\n";
+    const std::string props = "property float x\nproperty float y\nproperty float z\n";
+    const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+    auto binary_tri = [](bool big, std::uint8_t list_count) {
+        std::string b;
+        auto put = [&](const void* p, std::size_t n) {
+            std::string v(static_cast<const char*>(p), n);
+            if (big) std::reverse(v.begin(), v.end());
+            b += v;
+        };
+        const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+        for (float f : xyz) put(&f, 4);
+        b += static_cast<char>(list_count);
+        for (std::int32_t i : {0, 1, 2}) put(&i, 4);
+        return b;
+    };
+    struct Case {
+        const char* file;
+        std::string text;
+        const char* expect;  // in the message, after the file name
+    };
+    const std::vector<Case> cases = {
+        {"property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\nend_header\n0\n",
+         "property_first.ply:3: PLY header: a property before any element"},
+        {"control.ply", head + "element vertex 3\x01\n" + props + "end_header\n", "control.ply:3: PLY header: a byte 0x01"},
+        {"format_late.ply", "ply\ncomment hi\nformat ascii 1.0\nend_header\n", "format_late.ply:3: PLY header: the format line"},
+        {"version.ply", "ply\nformat ascii 2.0\nend_header\n", "version.ply:2: PLY header: expected 'format"},
+        {"twice.ply", head + "element vertex 3\n" + props + "element vertex 3\n" + props + "end_header\n",
+         "twice.ply:7: PLY header: element 'vertex' declared twice"},
+        {"float_count.ply", head + "element vertex 3\n" + props + "element face 1\nproperty list float int v\nend_header\n",
+         "float_count.ply:8: PLY header: the count of list 'v' must be an integer type"},
+        {"empty_element.ply", head + "element vertex 3\nend_header\n", "empty_element.ply:3: PLY header: element vertex has no properties"},
+        {"short_vertices.ply", head + "element vertex 3\n" + props + face + "end_header\n" + binary_tri(false, 3).substr(0, 20),
+         "short_vertices.ply: binary PLY is cut short: element vertex (line 3) declares 3 items but the file ends in item 1"},
+        {"long_list.ply", head + "element vertex 3\n" + props + face + "end_header\n" + binary_tri(false, 200),
+         "long_list.ply: binary PLY is cut short: element face (line 7) declares 1 items but the file ends in item 0"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.file);
+        write_text(d / c.file, c.text);
+        const auto m = message_of<InvalidInput>([&] { read_mesh(d / c.file, parse_unit("mm")); });
+        EXPECT_NE(m.find(c.expect), std::string::npos) << m;
+    }
+    // the input that crashed OpenMesh (a binary header whose 'element vertex' line is garbled)
+    const auto segv = std::filesystem::path(ORIS_TEST_DATA_DIR) / "fuzz/mesh_ply/openmesh_segv_control_bytes.ply";
+    const auto m = message_of<InvalidInput>([&] { read_mesh(segv, parse_unit("mm")); });
+    EXPECT_NE(m.find("openmesh_segv_control_bytes.ply:2: PLY header:"), std::string::npos) << m;
+
+    for (const bool big : {false, true}) {
+        SCOPED_TRACE(big ? "big endian" : "little endian");
+        const auto p = d / (big ? "big.ply" : "little.ply");
+        write_text(p, std::string("ply\nformat binary_") + (big ? "big" : "little") + "_endian 1.0\ncomment ok\n" +
+                          "element vertex 3\n" + props + face + "end_header\n" + binary_tri(big, 3));
+        const auto tri = read_mesh(p, parse_unit("mm"));
+        EXPECT_EQ(tri.vertex_count(), 3);
+        ASSERT_EQ(tri.face_count(), 1);
+        EXPECT_EQ(tri.faces[0], (std::vector<int>{0, 1, 2}));
+        EXPECT_EQ(tri.positions[1], glm::dvec3(1, 0, 0));
+    }
 }
 
 TEST(LandmarkErrors, BadLandmarkFilesNameTheField) {

@@ -176,6 +176,16 @@ int set_grammar(ps_decoder_t* ps, const char* name, const std::string& jsgf_text
     return result;
 }
 
+// pocketsphinx 5prealpha (Debian 12) leaks the allphone search's last phone segment list: the
+// search's free function never releases it (LeakSanitizer: 20 bytes and a list node per phone
+// of every `oris align` without --text; fixed upstream since). Each backtrace frees the list
+// before building the next one, so an empty utterance (no frames, hence no segments) leaves
+// nothing behind for ps_free() to miss.
+void free_allphone_segments(Decoder& d) {
+    if (ps_start_utt(d.ps) < 0) return;
+    ps_end_utt(d.ps);
+}
+
 }  // namespace
 
 std::vector<std::string> espeak_to_arpabet(std::string_view phonemes) {
@@ -317,6 +327,7 @@ Alignment align_samples(const std::vector<std::int16_t>& samples,
             throw IoError(options.phone_lm.string() + ": cannot load the phone language model");
         out.recognised = true;
         out.phones = decode(free_dec, "allphone", audio).segments;
+        free_allphone_segments(free_dec);
         return out;
     }
 

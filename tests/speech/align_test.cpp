@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -96,23 +97,31 @@ struct TempDir {
 
 struct Run {
     int code = -1;
-    std::string out;
+    std::string out, err;
 };
 
+// Runs `oris ARGS`; its stderr is kept (a sanitizer report or an error message) for the failure.
 Run run_oris(const std::string& args) {
     Run r;
-    FILE* p = popen((std::string(ORIS_BINARY) + " " + args + " 2>/dev/null").c_str(), "r");
+    static int serial = 0;
+    const fs::path err = fs::temp_directory_path() /
+                         ("oris-align-test-" + std::to_string(getpid()) + "-" + std::to_string(++serial) + ".err");
+    FILE* p = popen((std::string(ORIS_BINARY) + " " + args + " 2>" + err.string()).c_str(), "r");
     if (!p) return r;
     std::array<char, 4096> buf;
     std::size_t n = 0;
     while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
     const int st = pclose(p);
     r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    std::ifstream e(err);
+    r.err.assign(std::istreambuf_iterator<char>(e), {});
+    std::error_code ignored;
+    fs::remove(err, ignored);
     return r;
 }
 
 nlohmann::json json_of(const Run& r) {
-    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.code, 0) << r.out << r.err;
     return nlohmann::json::parse(r.out);
 }
 

@@ -151,7 +151,9 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
         if (line_no > kMaxHeaderLines) bad(line_no, "no end_header in the first " + std::to_string(kMaxHeaderLines) + " lines");
         if (!line.empty() && line.back() == '\r') line.pop_back();
         if (line_no == 1) {
-            if (line != "ply") return;  // not a PLY file at all: OpenMesh refuses it (IoError)
+            // OpenMesh takes a first line with blanks around `ply` for PLY and then loops on
+            // its garbled header (fuzz_mesh_ply): a .ply file starts with the line `ply` exactly.
+            if (line != "ply") throw IoError(name + ": not a PLY file (its first line must be 'ply')");
             continue;
         }
         std::istringstream ss(line);

@@ -166,6 +166,10 @@ TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
         const auto m = message_of<InvalidInput>([&] { read_mesh(d / c.file, parse_unit("mm")); });
         EXPECT_NE(m.find(c.expect), std::string::npos) << m;
     }
+    // a first line with a blank before `ply` (OpenMesh took it for PLY, then looped on the header)
+    write_text(d / "blank.ply", " ply\nformat ascii 1.0\nelement vertex 1\nproperty flopa \nend_header\n");
+    const auto blank = message_of<IoError>([&] { read_mesh(d / "blank.ply", parse_unit("mm")); });
+    EXPECT_NE(blank.find("blank.ply: not a PLY file"), std::string::npos) << blank;
     // the input that crashed OpenMesh (a binary header whose 'element vertex' line is garbled)
     const auto segv = std::filesystem::path(ORIS_TEST_DATA_DIR) / "fuzz/mesh_ply/openmesh_segv_control_bytes.ply";
     const auto m = message_of<InvalidInput>([&] { read_mesh(segv, parse_unit("mm")); });

@@ -118,6 +118,7 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
         int size = 0;        // bytes of the value (a list's entries)
         int count_size = 0;  // a list's count, 0 for a single value
         bool count_signed = false;
+        bool integer = false;  // the value (a list's entries) is of an integer type
     };
     struct Element {
         std::string name;
@@ -218,11 +219,13 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
                 p.count_signed = count_type == "char" || count_type == "int8" || count_type == "short" ||
                                  count_type == "int16" || count_type == "int" || count_type == "int32";
                 p.size = type_size(value_type);
+                p.integer = is_integer_type(value_type);
             } else {
                 if (!(ss >> prop_name) || (ss >> rest) || !type_size(type))
                     bad(line_no, "expected 'property TYPE NAME' with TYPE one of char, uchar, short, ushort, int, "
                                  "uint, float, double (or int8 ... float64)");
                 p.size = type_size(type);
+                p.integer = is_integer_type(type);
             }
             elements.back().properties.push_back(p);
         } else {
@@ -235,7 +238,46 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
     for (const auto& e : elements)
         if (e.count > 0 && e.properties.empty())
             bad(e.line, "element " + e.name.substr(0, 40) + " has no properties");
-    if (format == "ascii") return;  // OpenMesh reads text values one by one and stops at the end
+    if (format == "ascii") {
+        // OpenMesh reads a text body value by value with stream extraction and trusts every list
+        // count (fuzz_mesh_ply: a face whose count it misread made it reserve 2 GiB;
+        // tests/data/fuzz/mesh_ply/openmesh_oom_ascii_face_count.ply). So the body is walked the
+        // same way first, token by token (no line structure, as OpenMesh reads it): every value a
+        // finite number (a whole one for an integer type), every list count a whole number
+        // within kMaxPlyListEntries, and the file holds every item the header declares.
+        constexpr double kMaxPlyListEntries = 1u << 16;  // a polygon of 65,536 corners
+        std::string token;
+        const auto number = [&](const Element& e, double item, bool integer) {
+            if (!(in >> token))
+                throw InvalidInput(name + ": ASCII PLY is cut short: element " + e.name.substr(0, 40) + " (line " +
+                                   std::to_string(e.line) + ") declares " +
+                                   std::to_string(static_cast<long long>(e.count)) + " items but the file ends in item " +
+                                   std::to_string(static_cast<long long>(item)));
+            char* stop = nullptr;
+            const double v = std::strtod(token.c_str(), &stop);
+            if (*stop != '\0' || !std::isfinite(v) || (integer && v != std::floor(v)))
+                throw InvalidInput(name + ": ASCII PLY: element " + e.name.substr(0, 40) + " item " +
+                                   std::to_string(static_cast<long long>(item)) + ": '" + token.substr(0, 40) +
+                                   "' is not " + (integer ? "a whole number" : "a finite number"));
+            return v;
+        };
+        for (const auto& e : elements)
+            for (double item = 0; item < e.count; ++item)
+                for (const auto& p : e.properties) {
+                    if (!p.count_size) {
+                        number(e, item, p.integer);
+                        continue;
+                    }
+                    const double n = number(e, item, true);
+                    if (n < 0 || n > kMaxPlyListEntries)
+                        throw InvalidInput(name + ": ASCII PLY: element " + e.name.substr(0, 40) + " item " +
+                                           std::to_string(static_cast<long long>(item)) + ": a list of " +
+                                           token.substr(0, 40) + " entries (expected 0 to " +
+                                           std::to_string(static_cast<long long>(kMaxPlyListEntries)) + ")");
+                    for (double k = 0; k < n; ++k) number(e, item, p.integer);
+                }
+        return;
+    }
 
     // The binary body, element by element: fixed-size elements are skipped by arithmetic, those
     // with lists are walked reading each list's count.

@@ -124,6 +124,7 @@ TEST(MeshErrors, BadFilesNameTheFileAndTheProblem) {
 TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
     const auto d = tmp_dir();
     const std::string head = "ply\nformat binary_little_endian 1.0\n";
+    const std::string ascii = "ply\nformat ascii 1.0\n";
     const std::string props = "property float x\nproperty float y\nproperty float z\n";
     const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
     auto binary_tri = [](bool big, std::uint8_t list_count) {
@@ -159,6 +160,18 @@ TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
          "short_vertices.ply: binary PLY is cut short: element vertex (line 3) declares 3 items but the file ends in item 1"},
         {"long_list.ply", head + "element vertex 3\n" + props + face + "end_header\n" + binary_tri(false, 200),
          "long_list.ply: binary PLY is cut short: element face (line 7) declares 1 items but the file ends in item 0"},
+        {"ascii_short.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n",
+         "ascii_short.ply: ASCII PLY is cut short: element vertex (line 3) declares 3 items but the file ends in item 2"},
+        {"ascii_token.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 3-1\n3 0 1 2\n",
+         "ascii_token.ply: ASCII PLY: element vertex item 2: '3-1' is not a finite number"},
+        {"ascii_nan.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+         "ascii_nan.ply: ASCII PLY: element vertex item 1: 'nan' is not a finite number"},
+        {"ascii_index.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+         "ascii_index.ply: ASCII PLY: element face item 0: '1.5' is not a whole number"},
+        {"ascii_huge_list.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n",
+         "ascii_huge_list.ply: ASCII PLY: element face item 0: a list of 4000000000 entries"},
+        {"ascii_long_list.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n5 0 1 2\n",
+         "ascii_long_list.ply: ASCII PLY is cut short: element face (line 7) declares 1 items but the file ends in item 0"},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(c.file);
@@ -174,6 +187,18 @@ TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
     const auto segv = std::filesystem::path(ORIS_TEST_DATA_DIR) / "fuzz/mesh_ply/openmesh_segv_control_bytes.ply";
     const auto m = message_of<InvalidInput>([&] { read_mesh(segv, parse_unit("mm")); });
     EXPECT_NE(m.find("openmesh_segv_control_bytes.ply:2: PLY header:"), std::string::npos) << m;
+    // the ASCII input that made OpenMesh reserve 2 GiB (a face count it misread)
+    const auto oom = std::filesystem::path(ORIS_TEST_DATA_DIR) / "fuzz/mesh_ply/openmesh_oom_ascii_face_count.ply";
+    const auto mo = message_of<InvalidInput>([&] { read_mesh(oom, parse_unit("mm")); });
+    EXPECT_NE(mo.find("openmesh_oom_ascii_face_count.ply: ASCII PLY: element vertex item 3: '3-1'"), std::string::npos)
+        << mo;
+    // a well-formed ASCII file still reads, its lines broken anywhere (OpenMesh reads token by token)
+    write_text(d / "ascii_ok.ply", ascii + "comment ok\nelement vertex 3\n" + props + face +
+                                       "end_header\n0 0 0 1\n0 0\n0 1 0\n3 0 1\n2\n");
+    const auto ok = read_mesh(d / "ascii_ok.ply", parse_unit("mm"));
+    EXPECT_EQ(ok.vertex_count(), 3);
+    ASSERT_EQ(ok.face_count(), 1);
+    EXPECT_EQ(ok.positions[1], glm::dvec3(1, 0, 0));
 
     for (const bool big : {false, true}) {
         SCOPED_TRACE(big ? "big endian" : "little endian");

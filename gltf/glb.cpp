@@ -152,6 +152,84 @@ int delta_accessor(Builder& b, const std::vector<float>& delta, bool bounds, boo
     return b.accessor(std::move(a));
 }
 
+// JOINTS_0 / WEIGHTS_0 of vertices bound to the head (joint 0) and the jaw (joint 1) by their
+// jaw weights; a joint index is given only with a non-zero weight (the validator's rule).
+void add_skin(Builder& b, const std::vector<double>& jaw_weight, ordered_json& attributes) {
+    const std::size_t n = jaw_weight.size();
+    std::vector<std::uint8_t> joints(4 * n, 0);
+    std::vector<float> weights(4 * n, 0.0f);
+    for (std::size_t v = 0; v < n; ++v) {
+        const float jw = static_cast<float>(std::clamp(jaw_weight[v], 0.0, 1.0));
+        if (jw >= 1.0f) {
+            joints[4 * v] = 1;
+            weights[4 * v] = 1.0f;
+        } else if (jw <= 0.0f) {
+            weights[4 * v] = 1.0f;
+        } else {
+            joints[4 * v + 1] = 1;
+            weights[4 * v] = 1.0f - jw;
+            weights[4 * v + 1] = jw;
+        }
+    }
+    attributes["JOINTS_0"] = b.accessor({{"bufferView", b.view(joints.data(), joints.size(), kArrayBuffer)},
+                                         {"componentType", kUnsignedByte},
+                                         {"count", n},
+                                         {"type", "VEC4"}});
+    attributes["WEIGHTS_0"] = b.floats(weights, n, "VEC4", false);
+}
+
+// One morph target: the POSITION and NORMAL deltas of a posed surface from its rest; keeps the
+// report's largest displacement and says whether the position deltas went sparse.
+ordered_json morph_target(Builder& b, const std::vector<glm::dvec3>& posed, const std::vector<glm::dvec3>& rest,
+                          const std::vector<glm::dvec3>& normals, const std::vector<glm::dvec3>& rest_normals,
+                          double& max_displacement_mm, bool& sparse) {
+    const std::size_t n = rest.size();
+    std::vector<glm::dvec3> dp(n), dn(n);
+    for (std::size_t v = 0; v < n; ++v) {
+        dp[v] = posed[v] - rest[v];
+        dn[v] = normals[v] - rest_normals[v];
+        max_displacement_mm = std::max(max_displacement_mm, glm::length(dp[v]));
+    }
+    bool sn = false;
+    const int pa = delta_accessor(b, to_floats(dp, kMetresPerMm), true, sparse);
+    const int na = delta_accessor(b, to_floats(dn, 1.0), false, sn);
+    return {{"POSITION", pa}, {"NORMAL", na}};
+}
+
+// One primitive per look that has triangles (`lists[r]`: its vertex indices), each with its
+// material; 16-bit indices where the vertices allow (`short_indices`).
+template <std::size_t N>
+void add_primitives(Builder& b, const std::array<std::vector<std::uint32_t>, N>& lists,
+                    const std::array<RegionLook, N>& looks, bool short_indices, const ordered_json& attributes,
+                    const ordered_json& targets, ordered_json& materials, ordered_json& primitives) {
+    for (std::size_t r = 0; r < N; ++r) {
+        const auto& list = lists[r];
+        if (list.empty()) continue;
+        const auto [lo, hi] = std::minmax_element(list.begin(), list.end());
+        std::vector<std::uint16_t> i16;
+        if (short_indices) i16.assign(list.begin(), list.end());
+        const int view = short_indices ? b.view(i16.data(), i16.size() * 2, kElementArrayBuffer)
+                                       : b.view(list.data(), list.size() * 4, kElementArrayBuffer);
+        const int idx = b.accessor({{"bufferView", view},
+                                    {"componentType", short_indices ? kUnsignedShort : kUnsignedInt},
+                                    {"count", list.size()},
+                                    {"type", "SCALAR"},
+                                    {"min", {*lo}},
+                                    {"max", {*hi}}});
+        const auto& look = looks[r];
+        materials.push_back({{"name", look.name},
+                             {"pbrMetallicRoughness",
+                              {{"baseColorFactor", look.colour}, {"metallicFactor", 0.0}, {"roughnessFactor", look.roughness}}},
+                             {"doubleSided", look.double_sided}});
+        ordered_json prim = {{"attributes", attributes},
+                             {"indices", idx},
+                             {"material", materials.size() - 1},
+                             {"mode", kTriangles}};
+        if (!targets.empty()) prim["targets"] = targets;
+        primitives.push_back(prim);
+    }
+}
+
 // The region a triangle is drawn with: the label most of its vertices carry (the first vertex's
 // when all three differ).
 int triangle_region(const std::array<int, 3>& t, const std::vector<unsigned char>& region) {
@@ -229,27 +307,7 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
         std::vector<double> w(n, 0.0);
         for (std::size_t k = 0; k < rig.jaw.weight_vertices.size(); ++k)
             w[static_cast<std::size_t>(rig.jaw.weight_vertices[k])] = rig.jaw.weight_values[k];
-        std::vector<std::uint8_t> joints(4 * n, 0);
-        std::vector<float> weights(4 * n, 0.0f);
-        for (std::size_t v = 0; v < n; ++v) {
-            // a joint index is given only with a non-zero weight (the validator's rule)
-            const float jw = static_cast<float>(std::clamp(w[v], 0.0, 1.0));
-            if (jw >= 1.0f) {
-                joints[4 * v] = 1;
-                weights[4 * v] = 1.0f;
-            } else if (jw <= 0.0f) {
-                weights[4 * v] = 1.0f;
-            } else {
-                joints[4 * v + 1] = 1;
-                weights[4 * v] = 1.0f - jw;
-                weights[4 * v + 1] = jw;
-            }
-        }
-        attributes["JOINTS_0"] = b.accessor({{"bufferView", b.view(joints.data(), joints.size(), kArrayBuffer)},
-                                             {"componentType", kUnsignedByte},
-                                             {"count", n},
-                                             {"type", "VEC4"}});
-        attributes["WEIGHTS_0"] = b.floats(weights, n, "VEC4", false);
+        add_skin(b, w, attributes);
     }
 
     // morph targets
@@ -262,17 +320,9 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
         for (double c : entry.tongue) check_finite(c, "target " + entry.name + " tongue posture");
         deformer.pose(entry.contractions, posed);
         rig::pose_eyelids(lids, entry.eyes, posed);
-        const auto normals = vertex_normals(posed, triangles);
-        std::vector<glm::dvec3> dp(n), dn(n);
-        for (std::size_t v = 0; v < n; ++v) {
-            dp[v] = posed[v] - rest[v];
-            dn[v] = normals[v] - rest_normals[v];
-            report.max_displacement_mm = std::max(report.max_displacement_mm, glm::length(dp[v]));
-        }
-        bool sp = false, sn = false;
-        const int pa = delta_accessor(b, to_floats(dp, kMetresPerMm), true, sp);
-        const int na = delta_accessor(b, to_floats(dn, 1.0), false, sn);
-        targets.push_back({{"POSITION", pa}, {"NORMAL", na}});
+        bool sp = false;
+        targets.push_back(morph_target(b, posed, rest, vertex_normals(posed, triangles), rest_normals,
+                                       report.max_displacement_mm, sp));
         names.push_back(entry.name);
         report.sparse_targets += sp ? 1 : 0;
     }
@@ -285,33 +335,7 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
         for (int v : t) list.push_back(static_cast<std::uint32_t>(v));
     }
     ordered_json primitives = ordered_json::array(), materials = ordered_json::array();
-    for (std::size_t r = 0; r < kRegions.size(); ++r) {
-        const auto& list = by_region[r];
-        if (list.empty()) continue;
-        const auto [lo, hi] = std::minmax_element(list.begin(), list.end());
-        const bool small = n <= 65535;
-        std::vector<std::uint16_t> i16;
-        if (small) i16.assign(list.begin(), list.end());
-        const int view = small ? b.view(i16.data(), i16.size() * 2, kElementArrayBuffer)
-                               : b.view(list.data(), list.size() * 4, kElementArrayBuffer);
-        const int idx = b.accessor({{"bufferView", view},
-                                    {"componentType", small ? kUnsignedShort : kUnsignedInt},
-                                    {"count", list.size()},
-                                    {"type", "SCALAR"},
-                                    {"min", {*lo}},
-                                    {"max", {*hi}}});
-        const auto& look = kRegions[r];
-        materials.push_back({{"name", look.name},
-                             {"pbrMetallicRoughness",
-                              {{"baseColorFactor", look.colour}, {"metallicFactor", 0.0}, {"roughnessFactor", look.roughness}}},
-                             {"doubleSided", look.double_sided}});
-        ordered_json prim = {{"attributes", attributes},
-                             {"indices", idx},
-                             {"material", materials.size() - 1},
-                             {"mode", kTriangles}};
-        if (!targets.empty()) prim["targets"] = targets;
-        primitives.push_back(prim);
-    }
+    add_primitives(b, by_region, kRegions, n <= 65535, attributes, targets, materials, primitives);
     if (const rig::MouthParts* parts = request.parts) {
         // the parts' own vertices and targets, one primitive per material
         const std::size_t m = parts->rest.size();
@@ -321,61 +345,24 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
         const auto part_normals = vertex_normals(parts->rest, parts->triangles);
         pattr["NORMAL"] = b.floats(to_floats(part_normals, 1.0), m, "VEC3", false);
         if (skinned) {
-            std::vector<std::uint8_t> joints(4 * m, 0);
-            std::vector<float> weights(4 * m, 0.0f);
-            for (std::size_t v = 0; v < m; ++v) {
-                joints[4 * v] = parts->jaw[v] ? 1 : 0;
-                weights[4 * v] = 1.0f;
-            }
-            pattr["JOINTS_0"] = b.accessor({{"bufferView", b.view(joints.data(), joints.size(), kArrayBuffer)},
-                                            {"componentType", kUnsignedByte},
-                                            {"count", m},
-                                            {"type", "VEC4"}});
-            pattr["WEIGHTS_0"] = b.floats(weights, m, "VEC4", false);
+            // the parts that turn with the jaw wholly on it, the others wholly on the head
+            std::vector<double> w(m, 0.0);
+            for (std::size_t v = 0; v < m; ++v) w[v] = parts->jaw[v] ? 1.0 : 0.0;
+            add_skin(b, w, pattr);
         }
         ordered_json ptargets = ordered_json::array();
         for (const auto& entry : request.targets) {
             const auto pp = rig::pose_mouth_parts(*parts, deformer, entry.contractions, entry.tongue);
-            const auto normals = vertex_normals(pp, parts->triangles);
-            std::vector<glm::dvec3> dp(m), dn(m);
-            for (std::size_t v = 0; v < m; ++v) {
-                dp[v] = pp[v] - parts->rest[v];
-                dn[v] = normals[v] - part_normals[v];
-                report.max_displacement_mm = std::max(report.max_displacement_mm, glm::length(dp[v]));
-            }
-            bool sp = false, sn = false;
-            const int pa = delta_accessor(b, to_floats(dp, kMetresPerMm), true, sp);
-            const int na = delta_accessor(b, to_floats(dn, 1.0), false, sn);
-            ptargets.push_back({{"POSITION", pa}, {"NORMAL", na}});
+            bool sp = false;
+            ptargets.push_back(morph_target(b, pp, parts->rest, vertex_normals(pp, parts->triangles), part_normals,
+                                            report.max_displacement_mm, sp));
         }
         std::array<std::vector<std::uint32_t>, kPartLooks.size()> by_look;
         for (const auto& t : parts->triangles) {
             auto& list = by_look[part_look(parts->kind[static_cast<std::size_t>(t[0])])];
             for (int v : t) list.push_back(static_cast<std::uint32_t>(v));
         }
-        for (std::size_t r = 0; r < kPartLooks.size(); ++r) {
-            const auto& list = by_look[r];
-            if (list.empty()) continue;
-            const auto [lo, hi] = std::minmax_element(list.begin(), list.end());
-            const int view = b.view(list.data(), list.size() * 4, kElementArrayBuffer);
-            const int idx = b.accessor({{"bufferView", view},
-                                        {"componentType", kUnsignedInt},
-                                        {"count", list.size()},
-                                        {"type", "SCALAR"},
-                                        {"min", {*lo}},
-                                        {"max", {*hi}}});
-            const auto& look = kPartLooks[r];
-            materials.push_back({{"name", look.name},
-                                 {"pbrMetallicRoughness",
-                                  {{"baseColorFactor", look.colour}, {"metallicFactor", 0.0}, {"roughnessFactor", look.roughness}}},
-                                 {"doubleSided", look.double_sided}});
-            ordered_json prim = {{"attributes", pattr},
-                                 {"indices", idx},
-                                 {"material", materials.size() - 1},
-                                 {"mode", kTriangles}};
-            if (!ptargets.empty()) prim["targets"] = ptargets;
-            primitives.push_back(prim);
-        }
+        add_primitives(b, by_look, kPartLooks, false, pattr, ptargets, materials, primitives);
     }
     report.primitives = primitives.size();
 

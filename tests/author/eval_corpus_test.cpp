@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
+#include <vector>
 
 #include "author/eval_corpus.h"
 #include "rig/vocab/errors.h"
@@ -32,16 +34,29 @@ TEST(EvalCorpus, PearsonOfKnownSeries) {
     EXPECT_LT(*pearson(a, b), 0.9);
 }
 
-TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
+// Bundled clips of GRID talker s1, each with its .align.
+std::vector<ClipSpec> s1_clips(std::initializer_list<const char*> names) {
     const auto grid = oris::test::samples() / "grid";
     std::vector<ClipSpec> clips;
-    for (const char* c : {"s1_bbas3a", "s1_bgah3a", "s1_bwig2p", "s1_lrak7s", "s1_lwwf7s", "s1_pbwx1s", "s1_swav1a"})
+    for (const char* c : names)
         clips.push_back({grid / (std::string(c) + ".mpg"), grid / (std::string(c) + ".align"), std::nullopt, "s1"});
+    return clips;
+}
+
+// Resynthesis on two jobs, the MakeHuman starter library as the base and the filler.
+ResynthOptions makehuman_options() {
     ResynthOptions o;
     o.corpus.jobs = 2;
     const auto starter = oris::test::samples() / "makehuman" / "starter_library.json";
     o.corpus.build.base = BaseLibrary{library::read_library(starter), starter.string()};
     o.corpus.build.fill_uncovered = true;
+    return o;
+}
+
+TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
+    const auto clips =
+        s1_clips({"s1_bbas3a", "s1_bgah3a", "s1_bwig2p", "s1_lrak7s", "s1_lwwf7s", "s1_pbwx1s", "s1_swav1a"});
+    auto o = makehuman_options();
     const auto r = evaluate_resynthesis(test::rigged("makehuman"), clips, o);
     ASSERT_EQ(r.clips.size(), clips.size());
     for (const auto& c : r.clips) {
@@ -60,15 +75,8 @@ TEST(EvalCorpus, WithinTalkerTheBuiltLibraryIsAheadOfTheStarter) {
 // silence ("sil" in their .align: s1_bbas3a speaks from 0.98 s to 2.26 s), so fewer frames are
 // compared: 30-35 of 75 on these three.
 TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
-    const auto grid = oris::test::samples() / "grid";
-    std::vector<ClipSpec> clips;
-    for (const char* c : {"s1_bbas3a", "s1_bgah3a", "s1_bwig2p"})
-        clips.push_back({grid / (std::string(c) + ".mpg"), grid / (std::string(c) + ".align"), std::nullopt, "s1"});
-    ResynthOptions o;
-    o.corpus.jobs = 2;
-    const auto starter = oris::test::samples() / "makehuman" / "starter_library.json";
-    o.corpus.build.base = BaseLibrary{library::read_library(starter), starter.string()};
-    o.corpus.build.fill_uncovered = true;
+    const auto clips = s1_clips({"s1_bbas3a", "s1_bgah3a", "s1_bwig2p"});
+    auto o = makehuman_options();
     const auto face = test::rigged("makehuman");
     const auto all = evaluate_resynthesis(face, clips, o);
     o.speech_only = true;

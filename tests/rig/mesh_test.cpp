@@ -127,6 +127,7 @@ TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
     const std::string ascii = "ply\nformat ascii 1.0\n";
     const std::string props = "property float x\nproperty float y\nproperty float z\n";
     const std::string face = "element face 1\nproperty list uchar int vertex_indices\n";
+    const std::string ascii_tri = ascii + "element vertex 3\n" + props + face + "end_header\n";  // + the body
     auto binary_tri = [](bool big, std::uint8_t list_count) {
         std::string b;
         auto put = [&](const void* p, std::size_t n) {
@@ -160,17 +161,17 @@ TEST(MeshErrors, PlyHeadersAndBodiesOpenMeshWouldMisreadAreRefused) {
          "short_vertices.ply: binary PLY is cut short: element vertex (line 3) declares 3 items but the file ends in item 1"},
         {"long_list.ply", head + "element vertex 3\n" + props + face + "end_header\n" + binary_tri(false, 200),
          "long_list.ply: binary PLY is cut short: element face (line 7) declares 1 items but the file ends in item 0"},
-        {"ascii_short.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n",
+        {"ascii_short.ply", ascii_tri + "0 0 0\n1 0 0\n",
          "ascii_short.ply: ASCII PLY is cut short: element vertex (line 3) declares 3 items but the file ends in item 2"},
-        {"ascii_token.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 3-1\n3 0 1 2\n",
+        {"ascii_token.ply", ascii_tri + "0 0 0\n1 0 0\n0 1 3-1\n3 0 1 2\n",
          "ascii_token.ply: ASCII PLY: element vertex item 2: '3-1' is not a finite number"},
-        {"ascii_nan.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
+        {"ascii_nan.ply", ascii_tri + "0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n",
          "ascii_nan.ply: ASCII PLY: element vertex item 1: 'nan' is not a finite number"},
-        {"ascii_index.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
+        {"ascii_index.ply", ascii_tri + "0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n",
          "ascii_index.ply: ASCII PLY: element face item 0: '1.5' is not a whole number"},
-        {"ascii_huge_list.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n",
+        {"ascii_huge_list.ply", ascii_tri + "0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n",
          "ascii_huge_list.ply: ASCII PLY: element face item 0: a list of 4000000000 entries"},
-        {"ascii_long_list.ply", ascii + "element vertex 3\n" + props + face + "end_header\n0 0 0\n1 0 0\n0 1 0\n5 0 1 2\n",
+        {"ascii_long_list.ply", ascii_tri + "0 0 0\n1 0 0\n0 1 0\n5 0 1 2\n",
          "ascii_long_list.ply: ASCII PLY is cut short: element face (line 7) declares 1 items but the file ends in item 0"},
     };
     for (const auto& c : cases) {

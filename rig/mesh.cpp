@@ -97,13 +97,6 @@ void check_obj_syntax(const std::filesystem::path& file, const std::string& name
     check_limit(Limit::MeshFaces, static_cast<double>(faces), name);
 }
 
-bool has_off_comments(const std::filesystem::path& file) {
-    std::ifstream in(file, std::ios::binary);
-    for (std::string line; std::getline(in, line);)
-        if (line.find('#') != std::string::npos) return true;
-    return false;
-}
-
 // A PLY file checked before OpenMesh sees it, which trusts the header: it loops for ever on an
 // `element` line without a count and dereferences a missing element when a `property` comes
 // before any `element` (fuzz_mesh_ply; tests/data/fuzz/mesh_ply/). The header must be the PLY
@@ -335,7 +328,230 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
     }
 }
 
-// The vertex and face counts a PLY, OFF or binary STL header declares, checked against the limits
+// The first line of an OFF file, its header, and whether the body after it is binary.
+struct OffHeader {
+    bool texcoords = false, colours = false, normals = false, binary = false;
+    bool needs_clean_copy = false;  // a text body with comments, blank lines or '\r' (read_plain_mesh)
+};
+
+// An OFF file checked before OpenMesh sees it. OpenMesh reads the first line as the header and
+// the rest as a stream of values, trusting every count it reads: a face whose corner count it
+// misread (a value past 2^31) made it push back indices until it had reserved 2 GiB
+// (fuzz_mesh_off; tests/data/fuzz/mesh_off/openmesh_oom_face_corners.off). So the body is walked
+// the way OpenMesh reads it, first: the header `[ST][C][N]OFF [BINARY]` alone on its line, the
+// counts, each vertex's coordinates (finite numbers; the rest of its line, colours or texture
+// coordinates, as OpenMesh takes it), each face's corner count (3 to kMaxOffCorners, at most the
+// vertex count) and its corners (vertex numbers that exist). A text body may hold '#' comments
+// (read_plain_mesh strips them before OpenMesh reads it) and blank lines; a binary body
+// (little-endian 32-bit values, as OpenMesh reads it) must hold every record it declares.
+OffHeader check_off(const std::filesystem::path& file, const std::string& name) {
+    constexpr std::uint32_t kMaxOffCorners = 1u << 16;  // a polygon of 65,536 corners
+    std::ifstream in(file, std::ios::binary);
+    OffHeader h;
+    if (!in) return h;  // OpenMesh reports it
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+
+    // the text split into lines, each without its comment and '\r', blank ones left out, with its
+    // line number in the file
+    std::vector<std::pair<std::string_view, int>> lines;
+    std::size_t at = 0;
+    int line_no = 0;
+    std::size_t body_offset = text.size();  // a binary body starts after the header line
+    while (at < text.size()) {
+        const std::size_t end = std::min(text.find('\n', at), text.size());
+        ++line_no;
+        std::string_view line(text.data() + at, end - at);
+        const std::size_t next = end + 1;
+        if (lines.empty()) body_offset = std::min(next, text.size());
+        if (const auto hash = line.find('#'); hash != std::string_view::npos)
+            line = line.substr(0, hash), h.needs_clean_copy = true;
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1), h.needs_clean_copy = true;
+        const bool blank = line.find_first_not_of(" \t\r\f\v") == std::string_view::npos;
+        if (blank) h.needs_clean_copy = true;
+        if (!blank) lines.emplace_back(line, line_no);
+        at = next;
+        if (lines.size() == 1 && !blank) {
+            // the header: binary files have no text after it
+            const std::size_t indent = line.find_first_not_of(" \t\r\f\v");
+            if (indent > 0) h.needs_clean_copy = true;  // OpenMesh wants the header at the line's start
+            std::string_view tag = line.substr(indent);
+            const std::size_t stop = std::min(tag.find_first_of(" \t"), tag.size());
+            std::string_view rest = tag.substr(stop);
+            tag = tag.substr(0, stop);
+            std::string_view prefix = tag;
+            if (prefix.size() < 3 || prefix.substr(prefix.size() - 3) != "OFF")
+                throw IoError(name + ":" + std::to_string(line_no) + ": expected the OFF header ('OFF', 'COFF', "
+                              "'NOFF', 'STOFF' ...), got '" + std::string(line.substr(0, 60)) + "'");
+            prefix.remove_suffix(3);
+            if (prefix.substr(0, 2) == "ST") h.texcoords = true, prefix.remove_prefix(2);
+            if (!prefix.empty() && prefix[0] == 'C') h.colours = true, prefix.remove_prefix(1);
+            if (!prefix.empty() && prefix[0] == 'N') h.normals = true, prefix.remove_prefix(1);
+            if (!prefix.empty())
+                throw InvalidInput(name + ":" + std::to_string(line_no) + ": OFF header '" + std::string(tag) +
+                                   "': 4-D, n-D or unknown vertex kinds are not read (expected [ST][C][N]OFF)");
+            rest = rest.substr(std::min(rest.find_first_not_of(" \t"), rest.size()));
+            while (!rest.empty() && (rest.back() == ' ' || rest.back() == '\t')) rest.remove_suffix(1);
+            if (rest == "BINARY") {
+                // OpenMesh takes the file's first line for the header and reads the body raw
+                if (line_no != 1 || h.needs_clean_copy)
+                    throw InvalidInput(name + ":" + std::to_string(line_no) +
+                                       ": a binary OFF header must be the first line, 'OFF BINARY' alone");
+                h.binary = true;
+                break;
+            }
+            if (!rest.empty())
+                throw InvalidInput(name + ":" + std::to_string(line_no) + ": expected the header '" +
+                                   std::string(tag) + "' alone on its line, the counts 'vertices faces edges' on "
+                                   "the next, got '" + std::string(line.substr(0, 60)) + "'");
+        }
+    }
+    if (lines.empty()) throw IoError(name + ": no OFF header (expected 'OFF' and the counts 'vertices faces edges')");
+
+    std::uint32_t vertices = 0, faces = 0;
+    const auto check_counts = [&](double v, double f) {
+        check_limit(Limit::MeshVertices, v, name);
+        check_limit(Limit::MeshFaces, f, name);
+        if (v > std::numeric_limits<std::uint32_t>::max() || f > std::numeric_limits<std::uint32_t>::max())
+            throw InvalidInput(name + ": OFF counts " + std::to_string(static_cast<long long>(v)) + " " +
+                               std::to_string(static_cast<long long>(f)) + " are too large (OpenMesh reads 32 bits)");
+        vertices = static_cast<std::uint32_t>(v);
+        faces = static_cast<std::uint32_t>(f);
+    };
+    const auto corners_of = [&](int line, std::string_view where, double corners) {
+        if (corners < 3 || corners > kMaxOffCorners || corners > vertices)
+            throw InvalidInput(name + (line ? ":" + std::to_string(line) : std::string()) + ": OFF " +
+                               std::string(where) + ": a face of " + std::to_string(static_cast<long long>(corners)) +
+                               " corners (expected 3 to " + std::to_string(std::min(kMaxOffCorners, vertices)) + ")");
+    };
+
+    if (h.binary) {
+        const auto bytes = static_cast<double>(text.size());
+        double pos = static_cast<double>(body_offset);
+        const auto u32 = [&](const char* what) {
+            if (pos + 4 > bytes)
+                throw InvalidInput(name + ": binary OFF is cut short: the file ends in " + std::string(what) + " (" +
+                                   std::to_string(text.size()) + " bytes)");
+            std::uint32_t u = 0;
+            for (int k = 0; k < 4; ++k)
+                u |= static_cast<std::uint32_t>(static_cast<unsigned char>(text[static_cast<std::size_t>(pos) + k]))
+                     << (8 * k);
+            pos += 4;
+            return u;
+        };
+        const double v = u32("the counts");
+        const double f = u32("the counts");
+        (void)u32("the counts");
+        check_counts(v, f);
+        const double record = 12.0 + (h.normals ? 12 : 0) + (h.colours ? 12 : 0) + (h.texcoords ? 8 : 0);
+        const double first_vertex = pos;
+        if (first_vertex + record * vertices > bytes)
+            throw InvalidInput(name + ": binary OFF is cut short: " + std::to_string(vertices) +
+                               " vertices declared, the file (" + std::to_string(text.size()) + " bytes) ends in them");
+        for (std::uint32_t i = 0; i < vertices; ++i) {
+            pos = first_vertex + record * i;  // x, y, z; normals, colours, texture coordinates skipped
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t u = u32("the vertices");
+                float x = 0;
+                std::memcpy(&x, &u, sizeof x);
+                if (!std::isfinite(x))
+                    throw InvalidInput(name + ": binary OFF: vertex " + std::to_string(i) +
+                                       " has a coordinate that is not a finite number");
+            }
+        }
+        pos = first_vertex + record * vertices;
+        for (std::uint32_t i = 0; i < faces; ++i) {
+            const std::string where = "face " + std::to_string(i);
+            const std::uint32_t corners = u32("the faces");
+            corners_of(0, where, corners);
+            for (std::uint32_t k = 0; k < corners; ++k)
+                if (u32("the faces") >= vertices)
+                    throw InvalidInput(name + ": binary OFF: " + where + " names a vertex past the " +
+                                       std::to_string(vertices) + " declared");
+        }
+        return h;
+    }
+
+    // the text body, value by value across lines as OpenMesh's stream extraction reads it
+    std::size_t li = 1, ci = 0;  // the line (in `lines`) and character the next value starts at
+    const auto next = [&](const char* what, int& line) -> std::string_view {
+        while (li < lines.size()) {
+            const auto s = lines[li].first;
+            ci = std::min(s.find_first_not_of(" \t\r\f\v", ci), s.size());
+            if (ci < s.size()) {
+                const std::size_t stop = std::min(s.find_first_of(" \t\r\f\v", ci), s.size());
+                line = lines[li].second;
+                const auto token = s.substr(ci, stop - ci);
+                ci = stop;
+                return token;
+            }
+            ++li;
+            ci = 0;
+        }
+        throw InvalidInput(name + ": OFF is cut short: the file ends in " + std::string(what));
+    };
+    const auto rest_of_line = [&] { ++li, ci = 0; };
+    const auto whole = [&](const char* what, int& line) {
+        const auto t = next(what, line);
+        double v = 0;
+        for (const char c : t) {
+            if (c < '0' || c > '9' || v > 1e12)
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + ": '" +
+                                   std::string(t.substr(0, 40)) + "' is not a whole number");
+            v = v * 10 + (c - '0');
+        }
+        return v;
+    };
+    int line = lines[0].second;
+    {
+        // a bad count names its line as the header check always has
+        const auto counts_error = [&](const std::exception&) {
+            throw IoError(name + ":" + std::to_string(line) + ": expected the OFF counts 'vertices faces edges', got '" +
+                          std::string(li < lines.size() ? lines[li].first.substr(0, 60) : std::string_view()) + "'");
+        };
+        double v = 0, f = 0;
+        try {
+            v = whole("the counts", line);
+            f = whole("the counts", line);
+            (void)whole("the counts", line);
+        } catch (const InvalidInput& e) {
+            counts_error(e);
+        }
+        check_counts(v, f);
+    }
+    for (std::uint32_t i = 0; i < vertices; ++i) {
+        const std::string what = "vertex " + std::to_string(i);
+        for (int k = 0; k < (h.normals ? 6 : 3); ++k) {
+            const auto t = next(what.c_str(), line);
+            const std::string s(t.substr(0, 64));
+            char* stop = nullptr;
+            const double x = std::strtod(s.c_str(), &stop);
+            if (t.size() > 64 || *stop != '\0' || !std::isfinite(x))
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + ": '" +
+                                   std::string(t.substr(0, 40)) + "' is not a finite number");
+        }
+        rest_of_line();  // colours, texture coordinates
+    }
+    for (std::uint32_t i = 0; i < faces; ++i) {
+        const std::string what = "face " + std::to_string(i);
+        const double corners = whole(what.c_str(), line);
+        corners_of(line, what, corners);
+        for (double k = 0; k < corners; ++k)
+            if (whole(what.c_str(), line) >= vertices)
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + " names a vertex past the " +
+                                   std::to_string(vertices) + " declared (vertices are numbered from 0)");
+        if (h.colours) {
+            rest_of_line();
+        } else if (li < lines.size() &&
+                   lines[li].first.find_first_not_of(" \t\r\f\v", ci) != std::string_view::npos) {
+            // OpenMesh would take a face colour for the next face's corner count
+            throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what +
+                               ": values after its corners (face colours need the header COFF)");
+        }
+    }
+    return h;
+}
+
+// The vertex and face counts a PLY or binary STL header declares, checked against the limits
 // before OpenMesh reserves room for them (a header may declare billions).
 void check_declared_counts(const std::filesystem::path& file, const std::string& name, const std::string& ext) {
     std::ifstream in(file, std::ios::binary);
@@ -346,37 +562,6 @@ void check_declared_counts(const std::filesystem::path& file, const std::string&
     };
     if (ext == ".ply") {
         check_ply(file, name);
-    } else if (ext == ".off") {
-        // OpenMesh's OFF reader misreads anything irregular (a comment line is taken for data, a
-        // bad header takes seconds to refuse): the header is checked here, and comments are
-        // stripped before OpenMesh sees the file (read_plain_mesh).
-        std::string line;
-        int line_no = 0, seen = 0;
-        while (std::getline(in, line)) {
-            ++line_no;
-            if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
-            std::istringstream ss(line);
-            std::vector<std::string> toks;
-            for (std::string t; ss >> t;) toks.push_back(t);
-            if (toks.empty()) continue;
-            if (seen++ == 0 && toks[0].size() >= 3 && toks[0].compare(toks[0].size() - 3, 3, "OFF") == 0) {
-                toks.erase(toks.begin());
-                if (toks.empty()) continue;
-                if (toks[0] == "BINARY") return;  // binary OFF: counts follow as integers
-            }
-            double vertices = -1, faces = -1;
-            auto number = [](const std::string& t, double& v) {
-                char* end = nullptr;
-                v = std::strtod(t.c_str(), &end);
-                return end && *end == '\0' && v >= 0 && v == std::floor(v);
-            };
-            if (toks.size() < 2 || !number(toks[0], vertices) || !number(toks[1], faces))
-                throw IoError(name + ":" + std::to_string(line_no) +
-                              ": expected the OFF counts 'vertices faces edges', got '" + line + "'");
-            check(vertices, faces);
-            return;
-        }
-        throw IoError(name + ": no OFF header (expected 'OFF' and the counts 'vertices faces edges')");
     } else if (ext == ".stl") {
         char header[84] = {};
         if (!in.read(header, sizeof header)) return;
@@ -412,9 +597,10 @@ Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name,
         throw IoError(name + ": unsupported mesh format '" + ext +
                       "' (expected .obj, .ply, .off or .stl, optionally gzip-compressed as .obj.gz ...)");
     if (ext == ".obj") check_obj_syntax(file, name);
-    else check_declared_counts(file, name, ext);
-    if (ext == ".off" && has_off_comments(file)) {
-        // an OFF file with '#' comments is read from a copy without them (OpenMesh takes them for data)
+    else if (ext != ".off") check_declared_counts(file, name, ext);
+    if (ext == ".off" && check_off(file, name).needs_clean_copy) {
+        // a text OFF file with '#' comments or blank lines is read from a copy without them
+        // (OpenMesh takes a comment for data and the first line, blank or not, for the header)
         static std::atomic<unsigned> stripped{0};
         TemporaryFile tmp(std::filesystem::temp_directory_path() / ("oris-off-" + std::to_string(::getpid()) + "-" +
                                                                     std::to_string(stripped++) + ".tmp"),
@@ -422,7 +608,12 @@ Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name,
         {
             std::ifstream in(file, std::ios::binary);
             std::ofstream out(tmp.path(), std::ios::binary);
-            for (std::string line; std::getline(in, line);) out << line.substr(0, line.find('#')) << '\n';
+            for (std::string line; std::getline(in, line);) {
+                line.erase(std::min(line.find('#'), line.size()));
+                line.erase(0, std::min(line.find_first_not_of(" \t\r\f\v"), line.size()));
+                line.erase(std::min(line.find_last_not_of(" \t\r\f\v") + 1, line.size()));
+                if (!line.empty()) out << line << '\n';
+            }
             if (!out.flush()) throw IoError(tmp.path().string() + ": cannot write a temporary file");
         }
         return read_plain_mesh(tmp.path(), name, ext, unit);

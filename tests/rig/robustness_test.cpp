@@ -146,6 +146,78 @@ TEST(MeshReaders, OffCommentsAreStrippedAndBadHeadersNamed) {
     EXPECT_EQ(e.rfind(bad.string() + ":2: expected the OFF counts", 0), 0u) << e;
 }
 
+// OpenMesh's OFF reader trusts every count it reads (fuzz_mesh_off: a face of 4,294,967,295
+// corners made it reserve 2 GiB): the body is walked first and each misreading refused, naming
+// the line; files OpenMesh would read right still read, text and binary.
+TEST(MeshReaders, OffBodiesOpenMeshWouldMisreadAreRefused) {
+    const std::string points = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+    const std::string tetra = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+    const struct {
+        const char* file;
+        std::string text;
+        const char* expected;  // the message after "<file>:"
+    } bad[] = {
+        {"corners.off", "OFF\n4 1 0\n" + points + "4294967295 0 1 2\n", "7: OFF face 0: a face of 4294967295 corners"},
+        {"two_corners.off", "OFF\n4 1 0\n" + points + "2 0 1\n", "7: OFF face 0: a face of 2 corners"},
+        {"past_vertices.off", "OFF\n4 1 0\n" + points + "3 0 1 4\n", "7: OFF face 0 names a vertex past the 4"},
+        {"negative.off", "OFF\n4 1 0\n" + points + "3 0 -1 2\n", "7: OFF face 0: '-1' is not a whole number"},
+        {"face_colour.off", "OFF\n4 2 0\n" + points + "3 0 1 2 255 0 0\n3 0 1 3\n",
+         "7: OFF face 0: values after its corners"},
+        {"nan.off", "OFF\n4 1 0\n0 0 0\n1 nan 0\n0 1 0\n0 0 1\n3 0 1 2\n", "4: OFF vertex 1: 'nan' is not a finite"},
+        {"cut.off", "OFF\n4 4 0\n" + points + "3 0 2 1\n", " OFF is cut short: the file ends in face 1"},
+        {"one_line.off", "OFF 4 4 0\n" + points + tetra, "1: expected the header 'OFF' alone on its line"},
+        {"four_d.off", "4OFF\n4 4 0\n" + points + tetra, "1: OFF header '4OFF': 4-D"},
+        {"binary_corners.off", [] {
+             std::string s = "OFF BINARY\n";
+             const auto u32 = [&](std::uint32_t u) { s.append(reinterpret_cast<const char*>(&u), 4); };
+             u32(3), u32(1), u32(0);
+             for (int k = 0; k < 9; ++k) u32(0);
+             u32(0xffffffffu);
+             return s;
+         }(), " OFF face 0: a face of 4294967295 corners"},
+        {"binary_cut.off", [] {
+             std::string s = "OFF BINARY\n";
+             const auto u32 = [&](std::uint32_t u) { s.append(reinterpret_cast<const char*>(&u), 4); };
+             u32(1000), u32(1), u32(0);
+             return s;
+         }(), " binary OFF is cut short: 1000 vertices declared"},
+    };
+    for (const auto& c : bad) {
+        SCOPED_TRACE(c.file);
+        const auto p = write_text(c.file, c.text);
+        const std::string m = message_of([&] { (void)rig::read_mesh(p, rig::parse_unit("cm")); });
+        EXPECT_EQ(m.rfind(p.string() + ":" + c.expected, 0), 0u) << m;
+    }
+    // read as before: face colours under COFF, CRLF line ends, blank lines and an indented header,
+    // and a binary tetrahedron
+    const struct {
+        const char* file;
+        std::string text;
+    } good[] = {
+        {"colours.off", "COFF\n4 4 0\n0 0 0 255 0 0\n1 0 0 0 255 0\n0 1 0 0 0 255\n0 0 1 9 9 9\n"
+                        "3 0 2 1 1 2 3\n3 0 1 3\n3 0 3 2\n3 1 2 3 4 5 6\n"},
+        {"crlf.off", "OFF\r\n4 4 0\r\n0 0 0\r\n1 0 0\r\n0 1 0\r\n0 0 1\r\n3 0 2 1\r\n3 0 1 3\r\n3 0 3 2\r\n3 1 2 3\r\n"},
+        {"blank.off", "\n  OFF\n\n4 4 0\n" + points + "\n" + tetra},
+        {"binary.off", [] {
+             std::string s = "OFF BINARY\n";
+             const auto u32 = [&](std::uint32_t u) { s.append(reinterpret_cast<const char*>(&u), 4); };
+             const auto f32 = [&](float f) { s.append(reinterpret_cast<const char*>(&f), 4); };
+             u32(4), u32(4), u32(0);
+             for (const float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f}) f32(f);
+             for (const std::uint32_t u : {3u, 0u, 2u, 1u, 3u, 0u, 1u, 3u, 3u, 0u, 3u, 2u, 3u, 1u, 2u, 3u}) u32(u);
+             return s;
+         }()},
+    };
+    for (const auto& c : good) {
+        SCOPED_TRACE(c.file);
+        const auto p = write_text(c.file, c.text);
+        const auto m = rig::read_mesh(p, rig::parse_unit("cm"));
+        EXPECT_EQ(m.vertex_count(), 4);
+        EXPECT_EQ(m.faces.size(), 4u);
+        EXPECT_NEAR(m.positions[1].x, 10.0, 1e-12);  // 1 cm
+    }
+}
+
 // A writer killed by a signal in the middle of writing: the previous file is untouched and no
 // temporary is left (the registry of rig/vocab/atomic_file.h removes it in the signal handler).
 TEST(Interrupts, AWriterKilledMidWriteLeavesThePreviousFileAndNoTemporary) {

@@ -2,10 +2,13 @@
 
 #include "author/build.h"
 
+#include <array>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "author/detail/face_entries.h"
 #include "fit/viseme_pool.h"
@@ -24,6 +27,121 @@ using ByCode = std::map<int, const fit::VisemeTarget*>;
 // scales) gives no rescaling factor; factors are held to kStarterScaleRange.
 constexpr double kMinStarterAmplitude = 1e-3;
 constexpr std::pair<double, double> kStarterScaleRange{0.25, 4.0};
+
+// The neutral posture (docs/model.md 15.2). Block-coordinate descent on the summed squared
+// residual of the visemes over the shift delta = dims(N) - dims(rest): with the visemes' fits held,
+// the sum is n |delta - (delta + mean residual)|^2 + const per dimension, so the best posture is
+// the one nearest to delta + mean residual, which one more fit finds; then the visemes are refitted
+// to their shifted targets. Each round lowers the sum; it stops when the shift moves less than
+// kNeutralStepMm in every dimension, or after kNeutralMaxRounds.
+constexpr int kNeutralMaxRounds = 60;
+// The posture's prior toward the rest (mm of residual per unit contraction, each actuator): the
+// visemes' 1e-3 would let antagonists co-contract to fine-tune the shift.
+constexpr double kNeutralRegulariserMm = 1.0;
+constexpr double kNeutralStepMm = 0.005;
+
+LipDimensions shifted(const LipDimensions& mm, const LipDimensions& delta) {
+    LipDimensions out = mm;
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const auto d = static_cast<LipDim>(i);
+        if (out[d] && delta[d]) *out[d] += *delta[d];
+    }
+    return out;
+}
+
+// The posture nearest to `want`: the speech functions fitted on top of each mentalis contraction
+// of a grid over its clamp range (the mentalis raises the lower lip, which no speech function
+// does; `with_mentalis` holds the lip model at each grid value), the best kept. Returns its
+// dimensions; `n` receives its contractions.
+constexpr int kMentalisSteps = 20;
+
+struct MentalisGrid {
+    int left = -1, right = -1;
+    std::vector<double> value;
+    std::vector<fit::LipModel> model;
+    MentalisGrid(const fit::LipModel& m, const rig::Deformer& deformer)
+        : left(find_actuator("mentalis_l")->value), right(find_actuator("mentalis_r")->value) {
+        const double hi = std::min(deformer.rig().clamp(left)[1], deformer.rig().clamp(right)[1]);
+        for (int k = 0; k <= kMentalisSteps; ++k) {
+            Activations a;
+            a[left] = a[right] = hi * k / kMentalisSteps;
+            value.push_back(a[left]);
+            model.push_back(k == 0 ? m : fit::with_fixed_actuators(m, deformer, a));
+        }
+    }
+};
+
+LipDimensions nearest_posture(const MentalisGrid& grid, const LipDimensions& want,
+                              const fit::FitOptions& fo, Activations& n) {
+    double best_cost = std::numeric_limits<double>::infinity();
+    LipDimensions best;
+    Activations best_a = n;
+    for (std::size_t k = 0; k < grid.value.size(); ++k) {
+        Activations a = n;
+        const auto r = fit::fit_pose(grid.model[k], fit::FitTarget{want, std::nullopt}, fo, a);
+        const double m = grid.value[k];
+        const double cost = r.final_cost + fo.regulariser * fo.regulariser * m * m;  // both sides
+        if (!r.usable || !(cost < best_cost)) continue;
+        best_cost = cost;
+        best = r.achieved_mm;
+        a[grid.left] = a[grid.right] = m;
+        best_a = a;
+    }
+    n = best_a;
+    return best;
+}
+
+NeutralFit solve_neutral(const fit::LipModel& model, const rig::Deformer& deformer,
+                         const std::vector<LipDimensions>& targets, const fit::FitOptions& fo) {
+    NeutralFit nf;
+    LipDimensions delta;  // zero on every dimension some target observes
+    for (const auto& t : targets)
+        for (int i = 0; i < kLipDimCount; ++i)
+            if (t.mm[static_cast<std::size_t>(i)]) delta.mm[static_cast<std::size_t>(i)] = 0.0;
+    std::vector<Activations> warm(targets.size());
+    Activations n;
+    const MentalisGrid grid(model, deformer);
+    for (int round = 0; round < kNeutralMaxRounds; ++round) {
+        std::array<double, kLipDimCount> sum{};
+        std::array<int, kLipDimCount> count{};
+        double worst = 0;
+        for (std::size_t v = 0; v < targets.size(); ++v) {
+            const auto r = fit::fit_pose(model, fit::FitTarget{shifted(targets[v], delta), std::nullopt}, fo, warm[v]);
+            worst = std::max(worst, r.max_residual_mm());
+            for (int i = 0; i < kLipDimCount; ++i)
+                if (const auto& x = r.residual_mm.mm[static_cast<std::size_t>(i)]) {
+                    sum[static_cast<std::size_t>(i)] += *x;
+                    ++count[static_cast<std::size_t>(i)];
+                }
+        }
+        if (round == 0) nf.worst_before_mm = worst;
+        LipDimensions want;  // the rest plus the unconstrained best shift
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!delta.mm[k] || count[k] == 0) continue;
+            want.mm[k] = model.neutral.mm[k].value_or(0.0) + *delta.mm[k] + sum[k] / count[k];
+        }
+        // The neutral frames are the clip's closed mouth (capture picks the least-open run), and
+        // the rest is the rig's: the posture keeps the rest's openness.
+        if (want[LipDim::Openness]) want[LipDim::Openness] = model.neutral[LipDim::Openness];
+        fit::FitOptions prior = fo;
+        prior.regulariser = kNeutralRegulariserMm;
+        const auto achieved = nearest_posture(grid, want, prior, n);
+        double step = 0;
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!delta.mm[k]) continue;
+            const double next = achieved.mm[k].value_or(0.0) - model.neutral.mm[k].value_or(0.0);
+            step = std::max(step, std::abs(next - *delta.mm[k]));
+            delta.mm[k] = next;
+        }
+        nf.iterations = round + 1;
+        if (step < kNeutralStepMm) break;
+    }
+    nf.contractions = n;
+    nf.offset_mm = delta;
+    return nf;
+}
 
 template <class FitEntry>
 void fill(BuildReport& report, const ByCode& by_code, const fit::LipModel& model, FitEntry&& fit_entry,
@@ -137,13 +255,43 @@ BuildReport build_library(const rig::RiggedFace& face,
     }
     fit::FitOptions fo;
     fo.reach_tolerance_mm = options.tolerance_mm;
-    // Fits normalised-or-mm dims `mm` (on this rig) into an entry; `where` names it in errors.
-    auto fit_entry = [&](const LipDimensions& mm, const std::string& where, library::LibraryEntry& e) {
+    // The targets of the covered codes on this rig, in code order (errors name file and target).
+    auto target_of = [&](const fit::VisemeTarget& t, const std::string& where) {
+        if (options.unit == fit::TargetUnit::Normalised) {
+            if (!detail::any_observed(t.normalised))
+                throw InvalidInput(where +
+                                   ".normalised: no dimension observed (use --unit mm for a "
+                                   "capture of this face)");
+            return fit::denormalise(t.normalised, model);
+        }
+        if (!detail::any_observed(t.mm)) throw InvalidInput(where + ".mm: no dimension observed");
+        return t.mm;
+    };
+    LipDimensions delta;  // the neutral posture's shift (fit_neutral), else nothing
+    if (options.fit_neutral && !by_code.empty()) {
+        std::vector<LipDimensions> all;
+        for (const auto& [code, t] : by_code) {
+            const std::string where = targets_name + ": targets." + t->label;
+            auto mm = target_of(*t, where);
+            try {
+                fit::check_target(mm, where + " on rig " + face.rig.id);
+            } catch (const InvalidInput& err) {
+                throw InvalidInput(std::string(err.what()) + " (the target is impossible on this face)");
+            }
+            all.push_back(std::move(mm));
+        }
+        report.neutral = solve_neutral(model, here.deformer, all, fo);
+        delta = report.neutral->offset_mm;
+    }
+    // Fits normalised-or-mm dims `mm` (on this rig, before the neutral's shift) into an entry;
+    // `where` names it in errors.
+    auto fit_entry = [&](const LipDimensions& unshifted, const std::string& where, library::LibraryEntry& e) {
         try {
-            fit::check_target(mm, where + " on rig " + face.rig.id);
+            fit::check_target(unshifted, where + " on rig " + face.rig.id);
         } catch (const InvalidInput& err) {
             throw InvalidInput(std::string(err.what()) + " (the target is impossible on this face)");
         }
+        const LipDimensions mm = shifted(unshifted, delta);
         Activations a;
         auto r = fit::fit_pose(model, fit::FitTarget{mm, std::nullopt}, fo, a);
         if (!r.usable) throw InvalidInput(where + ": the fit failed: " + r.message);
@@ -163,18 +311,7 @@ BuildReport build_library(const rig::RiggedFace& face,
         }
         const fit::VisemeTarget& t = *it->second;
         const std::string where = targets_name + ": targets." + t.label;
-        LipDimensions mm;
-        if (options.unit == fit::TargetUnit::Normalised) {
-            if (!detail::any_observed(t.normalised))
-                throw InvalidInput(where +
-                                   ".normalised: no dimension observed (use --unit mm for a "
-                                   "capture of this face)");
-            mm = fit::denormalise(t.normalised, model);
-        } else {
-            if (!detail::any_observed(t.mm))
-                throw InvalidInput(where + ".mm: no dimension observed");
-            mm = t.mm;
-        }
+        const LipDimensions mm = target_of(t, where);
         library::LibraryEntry e;
         const auto r = fit_entry(mm, where, e);
         library::Provenance p;

@@ -31,6 +31,20 @@ struct BuildOptions {
     //! base's entry target rescaled to the observed amplitudes (needs a base with targets: the
     //! starter library). Filled entries' provenance method starts with "filled".
     bool fill_uncovered = false;
+    //! Solve the talker's neutral posture with the visemes (docs/model.md 15.2): the targets'
+    //! relative values are changes from the clip's neutral frames, which need not be the rig's
+    //! rest. A posture N of the speech functions is fitted so that every target, shifted by
+    //! dims(N) - dims(rest), is reached as well as it can be; the entries' targets include the
+    //! shift. Off: the neutral frames are taken to be the rest (shift 0).
+    bool fit_neutral = false;
+};
+
+//! The neutral posture solved with fit_neutral.
+struct NeutralFit {
+    Activations contractions;  //!< N: speech functions only (ids 0-11)
+    LipDimensions offset_mm;   //!< dims(N) - dims(rest), the dimensions the targets observe
+    int iterations = 0;        //!< rounds of (fit the visemes, refit N)
+    double worst_before_mm = 0;  //!< the worst viseme residual with the neutral at rest
 };
 
 //! One viseme fitted to a target.
@@ -61,6 +75,7 @@ struct BuildReport {
     std::vector<std::string> unmapped;   //!< target labels that are no phone of the targets' set
     std::vector<std::string> notes;      //!< what was ignored or replaced, and why
     double worst_residual_mm = 0;        //!< over the fitted visemes
+    std::optional<NeutralFit> neutral;   //!< with fit_neutral and at least one target
 };
 
 //! Builds a library for `face` from `targets` (read from `targets_name`, which prefixes every

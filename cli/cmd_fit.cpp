@@ -60,6 +60,7 @@ struct FitOpts {
     double smoothness = fit::TrackFitOptions{}.smoothness_weight;
     double tolerance_mm = 0.5;
     bool no_contour = false;
+    bool fit_neutral = false;
 };
 
 void fit_track_command(const FitOpts& o, Report& report) {
@@ -112,6 +113,7 @@ void fit_targets_command(const FitOpts& o, Report& report) {
     author::BuildOptions options;
     options.unit = parse_unit(o.unit);
     options.tolerance_mm = o.tolerance_mm;
+    options.fit_neutral = o.fit_neutral;
     if (!o.base.empty()) options.base = author::BaseLibrary{library::read_library(o.base), o.base};
     const auto built = author::build_library(face, targets, o.targets, options);
     library::write_library(o.out, built.library);
@@ -149,6 +151,33 @@ void fit_targets_command(const FitOpts& o, Report& report) {
                       {"unmapped_labels", built.unmapped},
                       {"visemes", entries},
                       {"notes", built.notes}};
+    if (built.neutral) {
+        const auto& n = *built.neutral;
+        ordered_json offset = ordered_json::object();  // null where no target observes the dimension
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto& x = n.offset_mm.mm[static_cast<std::size_t>(i)];
+            offset[std::string(kLipDimNames[static_cast<std::size_t>(i)]) + "_mm"] =
+                x ? ordered_json(*x) : ordered_json(nullptr);
+        }
+        report.summary["neutral"] = {{"contractions", contractions_json(n.contractions)},
+                                     {"offset_mm", offset},
+                                     {"rounds", n.iterations},
+                                     {"worst_residual_at_rest_mm", n.worst_before_mm}};
+        std::string shift;
+        for (int i = 0; i < kLipDimCount; ++i)
+            if (const auto& x = n.offset_mm.mm[static_cast<std::size_t>(i)])
+                shift += std::string(shift.empty() ? "" : ", ") + std::string(kLipDimNames[static_cast<std::size_t>(i)]) + " " +
+                         (*x >= 0 ? "+" : "") + fixed(*x, 2);
+        std::string posture;
+        for (int i = 0; i < kActuatorCount; ++i)
+            if (std::abs(n.contractions[i]) >= 0.005)
+                posture += std::string(posture.empty() ? "" : ", ") + std::string(kActuatorNames[static_cast<std::size_t>(i)]) + " " +
+                           fixed(n.contractions[i], 2);
+        report.lines.push_back("  neutral posture solved in " + std::to_string(n.iterations) +
+                               " rounds (worst residual with the neutral at rest " +
+                               fixed(n.worst_before_mm, 3) + " mm): " + (posture.empty() ? "rest" : posture) +
+                               "; targets shifted by " + shift + " mm");
+    }
     for (const auto& n : built.notes) report.lines.push_back("  note: " + n);
 }
 
@@ -191,9 +220,15 @@ void add_fit_command(CLI::App& app, Report& report) {
     cmd->add_flag("--no-contour",
                   o->no_contour,
                   "--track: fit the lip dimensions only, not the 20 mouth points");
+    cmd->add_flag("--fit-neutral",
+                  o->fit_neutral,
+                  "--targets: solve the talker's neutral posture with the visemes (the clip's "
+                  "neutral frames need not be the rig's rest; docs/model.md 15.2)");
     cmd->callback([o, &report, track, targets] {
         if (track->count() == 0 && targets->count() == 0)
             throw CLI::RequiredError("--track or --targets");
+        if (track->count() > 0 && o->fit_neutral)
+            throw CLI::ValidationError("--fit-neutral", "applies to --targets, not to --track");
         if (track->count() > 0)
             fit_track_command(*o, report);
         else

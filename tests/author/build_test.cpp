@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "author/validate.h"
 #include "author_support.h"
@@ -127,6 +128,76 @@ TEST_P(AuthorTest, BadTargetsAreErrorsNamingTheFileAndTarget) {
             }
         },
         InvalidInput);
+}
+
+// --fit-neutral (docs/model.md 15.2). A shift smaller than this is no shift (mm).
+constexpr double kNoShiftMm = 0.05;
+
+TEST_P(AuthorTest, FitNeutralLeavesTargetsMeasuredFromTheRestAlone) {
+    BuildOptions o;
+    o.fit_neutral = true;
+    const auto b = build_library(rigged(GetParam()), posed_targets(GetParam()), "posed.json", o);
+    ASSERT_TRUE(b.neutral);
+    for (int i = 0; i < kLipDimCount; ++i)
+        if (const auto& x = b.neutral->offset_mm.mm[static_cast<std::size_t>(i)]) {
+            EXPECT_LE(std::abs(*x), kNoShiftMm) << kLipDimNames[static_cast<std::size_t>(i)];
+        }
+    for (const auto& f : b.fitted) EXPECT_LE(f.max_residual_mm, kFitToleranceMm) << f.code;
+    EXPECT_FALSE(built(GetParam()).neutral);  // off by default
+}
+
+// A talker whose neutral frames hold the closed lips raised (upper-lip levator, mentalis, a
+// little smile): every target is then measured from that posture, not from the rest.
+TEST_P(AuthorTest, FitNeutralReachesTargetsMeasuredFromAnotherNeutral) {
+    const auto& f = oris::test::face(GetParam());
+    Activations n0;
+    for (const char* m : {"levator_labii_superioris_l", "levator_labii_superioris_r"})
+        n0[find_actuator(m)->value] = 0.35;
+    for (const char* m : {"mentalis_l", "mentalis_r"}) n0[find_actuator(m)->value] = 0.25;
+    for (const char* m : {"zygomatic_major_l", "zygomatic_major_r"}) n0[find_actuator(m)->value] = 0.1;
+    const auto rest = rig::measure_lips_full(f.rig(), f.mesh().positions, f.mesh().positions);
+    const auto neutral = rig::measure_lips_full(f.rig(), f.deformer->pose(n0), f.mesh().positions);
+    auto t = posed_targets(GetParam());
+    LipDimensions shift;  // dims(N0) - dims(rest), which the targets lose
+    for (int i = 0; i < kLipDimCount; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        shift.mm[k] = *neutral.mm.mm[k] - *rest.mm.mm[k];
+    }
+    const double s = f.rig().face_scale_mm;
+    for (auto& target : t.targets)
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (target.mm.mm[k]) *target.mm.mm[k] -= *shift.mm[k];
+            if (target.normalised.mm[k]) *target.normalised.mm[k] -= *shift.mm[k] / s;
+        }
+    const auto at_rest = build_library(rigged(GetParam()), t, "shifted.json", {});
+    BuildOptions o;
+    o.fit_neutral = true;
+    const auto b = build_library(rigged(GetParam()), t, "shifted.json", o);
+    ASSERT_TRUE(b.neutral);
+    EXPECT_LT(b.worst_residual_mm, at_rest.worst_residual_mm);
+    EXPECT_NEAR(b.neutral->worst_before_mm, at_rest.worst_residual_mm, kFitToleranceMm);
+    // The posture found raises the upper lip and the lower lip, as N0 does.
+    EXPECT_GT(*b.neutral->offset_mm[LipDim::UpperRaise], 0.5 * *shift[LipDim::UpperRaise]);
+    EXPECT_LT(*b.neutral->offset_mm[LipDim::LowerDrop], 0.5 * *shift[LipDim::LowerDrop]);
+    std::cout << GetParam() << ": worst residual " << at_rest.worst_residual_mm << " -> "
+              << b.worst_residual_mm << " mm; upper raise shift " << *shift[LipDim::UpperRaise]
+              << " found " << *b.neutral->offset_mm[LipDim::UpperRaise] << ", lower drop "
+              << *shift[LipDim::LowerDrop] << " found " << *b.neutral->offset_mm[LipDim::LowerDrop]
+              << "\n";
+    // Entries carry the shifted targets, so validation checks what was fitted.
+    for (const auto& fv : b.fitted) {
+        const auto& e = b.library.visemes[static_cast<std::size_t>(library::viseme_index(fv.code))];
+        const auto& before = at_rest.library.visemes[static_cast<std::size_t>(library::viseme_index(fv.code))];
+        ASSERT_TRUE(e.target_mm && before.target_mm);
+        for (int i = 0; i < kLipDimCount; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            if (!before.target_mm->mm[k]) continue;
+            EXPECT_NEAR(*e.target_mm->mm[k], *before.target_mm->mm[k] + *b.neutral->offset_mm.mm[k], 1e-9);
+        }
+    }
+    const auto v = validate_library(b.library, rigged(GetParam()), 1.0);
+    EXPECT_EQ(v.failed, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(BundledFaces,

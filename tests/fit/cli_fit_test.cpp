@@ -144,6 +144,35 @@ TEST(FitCli, TargetsBecomeALibrary) {
     EXPECT_EQ(v.json()["checked"], 3);
 }
 
+TEST(FitCli, FitNeutralReportsThePostureAndShiftAndIsForTargetsOnly) {
+    const auto out = (work() / "fitted_neutral.json").string();
+    const auto r = oris("fit --rig " + rig("mediapipe") + " --targets " + data("targets_ok.json") +
+                        " --fit-neutral -o " + out + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = r.json();
+    ASSERT_TRUE(j.contains("neutral")) << r.out;
+    EXPECT_GE(j["neutral"]["rounds"].get<int>(), 1);
+    EXPECT_TRUE(j["neutral"]["contractions"].is_object());
+    for (const char* d : {"width_mm", "openness_mm", "protrusion_upper_mm"}) {
+        ASSERT_TRUE(j["neutral"]["offset_mm"].contains(d)) << d;
+    }
+    EXPECT_TRUE(j["neutral"]["offset_mm"]["protrusion_upper_mm"].is_null());  // no target observes it
+    EXPECT_TRUE(j["neutral"]["offset_mm"]["width_mm"].is_number());
+    // The neutral is solved to lower the visemes' residuals, never to raise them.
+    EXPECT_LE(j["max_residual_mm"].get<double>(),
+              j["neutral"]["worst_residual_at_rest_mm"].get<double>() + 1e-9);
+    const auto plain = oris("fit --rig " + rig("mediapipe") + " --targets " + data("targets_ok.json") +
+                            " -o " + (work() / "fitted_plain.json").string() + " --json");
+    ASSERT_EQ(plain.code, 0) << plain.err;
+    EXPECT_FALSE(plain.json().contains("neutral"));
+    EXPECT_NEAR(plain.json()["max_residual_mm"].get<double>(),
+                j["neutral"]["worst_residual_at_rest_mm"].get<double>(), 1e-6);
+    const auto t = oris("fit --rig " + rig("mediapipe") + " --track " + data("targets_ok.json") +
+                        " --fit-neutral -o x.json");
+    EXPECT_EQ(t.code, 2);
+    EXPECT_NE(t.err.find("--fit-neutral"), std::string::npos) << t.err;
+}
+
 TEST(FitCli, UncoveredVisemesComeFromTheBaseLibrary) {
     const auto base = random_library("mediapipe");
     const auto out = (work() / "fitted_on_base.json").string();

@@ -11,6 +11,7 @@
 #include "author/validate.h"
 #include "rig/vocab/atomic_file.h"
 #include "cli/common.h"
+#include "cli/neutral_report.h"
 #include "cli/registry.h"
 #include "fit/viseme_pool.h"
 #include "fit/viseme_targets.h"
@@ -43,7 +44,7 @@ struct BuildOpts {
     double tolerance_mm = 0.5;
     double report_tolerance_mm = 1.0;
     int key_frames = 6;
-    bool no_fill = false, no_recognise = false;
+    bool no_fill = false, no_recognise = false, fit_neutral = false;
 };
 
 void build_command(const BuildOpts& o, Report& report) {
@@ -71,6 +72,7 @@ void build_command(const BuildOpts& o, Report& report) {
     if (!starter.empty() && starter != "none")
         opt.build.base = author::BaseLibrary{library::read_library(starter), starter};
     opt.build.fill_uncovered = !o.no_fill && opt.build.base.has_value();
+    opt.build.fit_neutral = o.fit_neutral;
 
     const auto built = author::build_from_clips(face, clips, opt);
     library::write_library(o.out, built.report.library);
@@ -126,6 +128,7 @@ void build_command(const BuildOpts& o, Report& report) {
                            std::to_string(opt.jobs) + " job(s)): capture " + fixed(t.capture_s, 2) + ", timings " +
                            fixed(t.timings_s, 2) + ", key postures " + fixed(t.key_postures_s, 3) + ", pool " +
                            fixed(t.pool_s, 3) + ", fit " + fixed(t.fit_s, 2) + "; wall " + fixed(t.total_s, 2));
+    if (built.report.neutral) report.lines.push_back(neutral_line(*built.report.neutral));
     if (!o.targets.empty()) report.lines.push_back("wrote " + o.targets + " (pooled targets)");
     if (validation)
         report.lines.push_back("wrote " + o.html + ": validation within " + fixed(o.report_tolerance_mm, 2) + " mm, " +
@@ -146,6 +149,7 @@ void build_command(const BuildOpts& o, Report& report) {
                       {"stages", stage_json(t)},
                       {"jobs", opt.jobs}};
     if (!o.targets.empty()) report.summary["targets"] = o.targets;
+    if (built.report.neutral) report.summary["neutral"] = neutral_json(*built.report.neutral);
     if (validation)
         report.summary["report"] = {{"path", o.html}, {"tolerance_mm", o.report_tolerance_mm},
                                     {"checked", validation->checked}, {"passed", validation->passed}};
@@ -170,6 +174,9 @@ void add_build_command(CLI::App& app, Report& report) {
                     "library whose targets, rescaled, fill visemes no clip covers and whose emotions are kept "
                     "(default: starter_library.json beside the rig; 'none')");
     cmd->add_flag("--no-fill", o->no_fill, "leave uncovered visemes as the starter has them (not refitted)");
+    cmd->add_flag("--fit-neutral", o->fit_neutral,
+                  "solve the talker's neutral posture with the visemes, one for the pooled clips "
+                  "(docs/model.md 15.2)");
     cmd->add_flag("--no-recognise", o->no_recognise,
                   "leave out clips without transcript, text or GRID name instead of recognising their phones");
     cmd->add_option("--targets", o->targets, "also write the pooled targets (JSON, as oris pool)");

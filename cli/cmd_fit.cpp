@@ -13,6 +13,7 @@
 #include "author/report_html.h"
 #include "author/validate.h"
 #include "cli/common.h"
+#include "cli/neutral_report.h"
 #include "cli/registry.h"
 #include "fit/activation_track_io.h"
 #include "fit/fit_pose.h"
@@ -152,31 +153,8 @@ void fit_targets_command(const FitOpts& o, Report& report) {
                       {"visemes", entries},
                       {"notes", built.notes}};
     if (built.neutral) {
-        const auto& n = *built.neutral;
-        ordered_json offset = ordered_json::object();  // null where no target observes the dimension
-        for (int i = 0; i < kLipDimCount; ++i) {
-            const auto& x = n.offset_mm.mm[static_cast<std::size_t>(i)];
-            offset[std::string(kLipDimNames[static_cast<std::size_t>(i)]) + "_mm"] =
-                x ? ordered_json(*x) : ordered_json(nullptr);
-        }
-        report.summary["neutral"] = {{"contractions", contractions_json(n.contractions)},
-                                     {"offset_mm", offset},
-                                     {"rounds", n.iterations},
-                                     {"worst_residual_at_rest_mm", n.worst_before_mm}};
-        std::string shift;
-        for (int i = 0; i < kLipDimCount; ++i)
-            if (const auto& x = n.offset_mm.mm[static_cast<std::size_t>(i)])
-                shift += std::string(shift.empty() ? "" : ", ") + std::string(kLipDimNames[static_cast<std::size_t>(i)]) + " " +
-                         (*x >= 0 ? "+" : "") + fixed(*x, 2);
-        std::string posture;
-        for (int i = 0; i < kActuatorCount; ++i)
-            if (std::abs(n.contractions[i]) >= 0.005)
-                posture += std::string(posture.empty() ? "" : ", ") + std::string(kActuatorNames[static_cast<std::size_t>(i)]) + " " +
-                           fixed(n.contractions[i], 2);
-        report.lines.push_back("  neutral posture solved in " + std::to_string(n.iterations) +
-                               " rounds (worst residual with the neutral at rest " +
-                               fixed(n.worst_before_mm, 3) + " mm): " + (posture.empty() ? "rest" : posture) +
-                               "; targets shifted by " + shift + " mm");
+        report.summary["neutral"] = neutral_json(*built.neutral);
+        report.lines.push_back(neutral_line(*built.neutral));
     }
     for (const auto& n : built.notes) report.lines.push_back("  note: " + n);
 }

@@ -35,6 +35,8 @@ constexpr std::pair<double, double> kStarterScaleRange{0.25, 4.0};
 // to their shifted targets. Each round lowers the sum; it stops when the shift moves less than
 // kNeutralStepMm in every dimension, or after kNeutralMaxRounds.
 constexpr int kNeutralMaxRounds = 60;
+// Fewer visemes than this cannot tell a shared neutral from their own residuals.
+constexpr std::size_t kNeutralMinTargets = 3;
 // The posture's prior toward the rest (mm of residual per unit contraction, each actuator): the
 // visemes' 1e-3 would let antagonists co-contract to fine-tune the shift.
 constexpr double kNeutralRegulariserMm = 1.0;
@@ -268,7 +270,11 @@ BuildReport build_library(const rig::RiggedFace& face,
         return t.mm;
     };
     LipDimensions delta;  // the neutral posture's shift (fit_neutral), else nothing
-    if (options.fit_neutral && !by_code.empty()) {
+    if (options.fit_neutral && by_code.size() < kNeutralMinTargets)
+        report.notes.push_back("--fit-neutral needs targets of at least " + std::to_string(kNeutralMinTargets) +
+                               " visemes (a shift shared by fewer would absorb their own residuals): the "
+                               "neutral is taken to be the rest");
+    if (options.fit_neutral && by_code.size() >= kNeutralMinTargets) {
         std::vector<LipDimensions> all;
         for (const auto& [code, t] : by_code) {
             const std::string where = targets_name + ": targets." + t->label;

@@ -35,7 +35,8 @@ struct BuildOptions {
     //! relative values are changes from the clip's neutral frames, which need not be the rig's
     //! rest. A posture N of the speech functions is fitted so that every target, shifted by
     //! dims(N) - dims(rest), is reached as well as it can be; the entries' targets include the
-    //! shift. Off: the neutral frames are taken to be the rest (shift 0).
+    //! shift. Needs targets of at least 3 visemes (else noted, and no shift). Off: the neutral
+    //! frames are taken to be the rest (shift 0).
     bool fit_neutral = false;
 };
 
@@ -75,7 +76,7 @@ struct BuildReport {
     std::vector<std::string> unmapped;   //!< target labels that are no phone of the targets' set
     std::vector<std::string> notes;      //!< what was ignored or replaced, and why
     double worst_residual_mm = 0;        //!< over the fitted visemes
-    std::optional<NeutralFit> neutral;   //!< with fit_neutral and at least one target
+    std::optional<NeutralFit> neutral;   //!< with fit_neutral and targets of 3 visemes or more
 };
 
 //! Builds a library for `face` from `targets` (read from `targets_name`, which prefixes every

@@ -146,6 +146,17 @@ TEST_P(AuthorTest, FitNeutralLeavesTargetsMeasuredFromTheRestAlone) {
     EXPECT_FALSE(built(GetParam()).neutral);  // off by default
 }
 
+TEST_P(AuthorTest, FitNeutralNeedsThreeVisemes) {
+    auto t = posed_targets(GetParam());
+    t.targets.resize(2);
+    BuildOptions o;
+    o.fit_neutral = true;
+    const auto b = build_library(rigged(GetParam()), t, "posed.json", o);
+    EXPECT_FALSE(b.neutral);
+    ASSERT_EQ(b.notes.size(), 1u);
+    EXPECT_NE(b.notes[0].find("--fit-neutral needs targets of at least 3 visemes"), std::string::npos);
+}
+
 // A talker whose neutral frames hold the closed lips raised (upper-lip levator, mentalis, a
 // little smile): every target is then measured from that posture, not from the rest.
 TEST_P(AuthorTest, FitNeutralReachesTargetsMeasuredFromAnotherNeutral) {

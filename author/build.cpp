@@ -73,10 +73,10 @@ struct MentalisGrid {
     }
 };
 
-LipDimensions nearest_posture(const MentalisGrid& grid, const LipDimensions& want,
-                              const fit::FitOptions& fo, Activations& n) {
+std::optional<LipDimensions> nearest_posture(const MentalisGrid& grid, const LipDimensions& want,
+                                             const fit::FitOptions& fo, Activations& n) {
     double best_cost = std::numeric_limits<double>::infinity();
-    LipDimensions best;
+    std::optional<LipDimensions> best;  // none when no fit was usable
     Activations best_a = n;
     for (std::size_t k = 0; k < grid.value.size(); ++k) {
         Activations a = n;
@@ -129,15 +129,16 @@ NeutralFit solve_neutral(const fit::LipModel& model, const rig::Deformer& deform
         fit::FitOptions prior = fo;
         prior.regulariser = kNeutralRegulariserMm;
         const auto achieved = nearest_posture(grid, want, prior, n);
+        nf.iterations = round + 1;
+        if (!achieved) break;  // keep the last shift
         double step = 0;
         for (int i = 0; i < kLipDimCount; ++i) {
             const auto k = static_cast<std::size_t>(i);
             if (!delta.mm[k]) continue;
-            const double next = achieved.mm[k].value_or(0.0) - model.neutral.mm[k].value_or(0.0);
+            const double next = achieved->mm[k].value_or(0.0) - model.neutral.mm[k].value_or(0.0);
             step = std::max(step, std::abs(next - *delta.mm[k]));
             delta.mm[k] = next;
         }
-        nf.iterations = round + 1;
         if (step < kNeutralStepMm) break;
     }
     nf.contractions = n;

@@ -32,8 +32,8 @@ constexpr std::pair<double, double> kStarterScaleRange{0.25, 4.0};
 // residual of the visemes over the shift delta = dims(N) - dims(rest): with the visemes' fits held,
 // the sum is n |delta - (delta + mean residual)|^2 + const per dimension, so the best posture is
 // the one nearest to delta + mean residual, which one more fit finds; then the visemes are refitted
-// to their shifted targets. Each round lowers the sum; it stops when the shift moves less than
-// kNeutralStepMm in every dimension, or after kNeutralMaxRounds.
+// to their shifted targets. Up to the posture's prior, no round raises the sum; it stops when the
+// shift moves less than kNeutralStepMm in every dimension, or after kNeutralMaxRounds.
 constexpr int kNeutralMaxRounds = 60;
 // Fewer visemes than this cannot tell a shared neutral from their own residuals.
 constexpr std::size_t kNeutralMinTargets = 3;
@@ -53,8 +53,8 @@ LipDimensions shifted(const LipDimensions& mm, const LipDimensions& delta) {
 
 // The posture nearest to `want`: the speech functions fitted on top of each mentalis contraction
 // of a grid over its clamp range (the mentalis raises the lower lip, which no speech function
-// does; `with_mentalis` holds the lip model at each grid value), the best kept. Returns its
-// dimensions; `n` receives its contractions.
+// does; the grid holds the lip model at each of its values), the best kept. Returns its
+// dimensions (none when no fit was usable); `n` receives its contractions.
 constexpr int kMentalisSteps = 20;
 
 struct MentalisGrid {

@@ -107,6 +107,8 @@ std::vector<Case> cases() {
                                "property float y\nproperty float z\nelement face 1\nproperty list uchar int "
                                "vertex_indices\nend_header\n\x01\x02"));
     place_mesh("OFF declaring 10^11 faces", file("huge.off", "OFF\n3 99999999999 0\n0 0 0\n1 0 0\n0 1 0\n"));
+    place_mesh("OFF face of 4 billion corners",
+               file("corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n4294967295 0 1 2\n"));
     place_mesh("binary STL declaring 268 million triangles", file("huge.stl", std::string(80, ' ') + "\xff\xff\xff\x0f"));
     place_mesh("mesh that is not a face (a triangle)", file("triangle.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"));
     c.back().named = "mesh has 3 vertices";  // the landmark file is named, with the mesh's size

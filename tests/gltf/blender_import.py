@@ -4,6 +4,13 @@ import json
 import sys
 
 import bpy
+import numpy
+
+# Debian 12 pairs Blender 3.4, whose glTF importer still uses numpy's `np.bool`, with numpy 1.24,
+# which removed that alias (AttributeError in set_poly_smoothing): give it back, as numpy's
+# deprecation note says, the builtin bool.
+if not hasattr(numpy, "bool"):
+    numpy.bool = bool
 
 path = sys.argv[sys.argv.index("--") + 1]
 bpy.ops.wm.read_factory_settings(use_empty=True)

@@ -327,8 +327,10 @@ TEST(ExportCliTest, BlenderImportsTheShapeKeys) {
     ASSERT_NE(at, std::string::npos) << r.out;
     const auto j = nlohmann::json::parse(r.out.substr(at + 5, r.out.find('\n', at) - at - 5));
     const auto model = oris::test::load_glb(glb.string());
+    // every morph target arrives as a shape key of the same name, in order (the count grows with
+    // the channels oris exports, so it is not pinned here)
+    EXPECT_FALSE(j["shape_keys"].empty());
     EXPECT_EQ(j["shape_keys"].get<std::vector<std::string>>(), oris::test::target_names(model));
-    EXPECT_EQ(j["shape_keys"].size(), 77u);
 }
 
 // Reads an RGB(A) PNG into 8-bit RGBA.

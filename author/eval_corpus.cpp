@@ -307,22 +307,28 @@ struct Observer {
     }
 
     int answer(const std::vector<double>& x) const {
-        int best = -1;
-        double best_d = 0;
-        for (int j = 0; j < kClasses; ++j) {
-            const auto& c = centroid[static_cast<std::size_t>(j)];
-            if (!c) continue;
-            const double d = distance2(x, *c, spread);
-            if (best < 0 || d < best_d) {
-                best = j;
-                best_d = d;
-            }
-        }
-        return best;
+        std::vector<std::vector<double>> c;
+        for (const auto& k : centroid) c.push_back(k.value_or(std::vector<double>{}));
+        return nearest_centroid(c, spread, x);
     }
 };
 
 }  // namespace
+
+int nearest_centroid(const std::vector<std::vector<double>>& centroids, const std::vector<double>& spread,
+                     const std::vector<double>& x) {
+    int best = -1;
+    double best_d = 0;
+    for (std::size_t j = 0; j < centroids.size(); ++j) {
+        if (centroids[j].empty()) continue;
+        const double d = distance2(x, centroids[j], spread);
+        if (best < 0 || d < best_d) {
+            best = static_cast<int>(j);
+            best_d = d;
+        }
+    }
+    return best;
+}
 
 IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                        const library::VisemeLibrary& lib,
@@ -348,9 +354,11 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                           : std::map<std::string, MouthAppearance>{};
     const auto set = speech::parse_phone_set(corpus.pooled.phone_set);
     std::vector<std::pair<int, std::vector<double>>> real;
+    std::vector<bool> observed_code(library::kVisemeCount, false);
     for (const auto& t : corpus.pooled.targets) {
         const auto code = speech::map_phone(t.label, set);
         if (!code) continue;
+        if (!t.observations.empty()) observed_code[static_cast<std::size_t>(*code)] = true;
         const auto k = speech::perceptual_class(*code);
         if (!k) continue;
         for (const auto& o : t.observations) {
@@ -363,6 +371,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                 if (a == looks.end()) continue;
                 x.push_back(a->second.cavity);
             }
+            out.real.push_back({t.label, o.clip, o.frame, *k - 'a', x});
             real.emplace_back(*k - 'a', std::move(x));
         }
     }
@@ -432,7 +441,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
             for (LipDim d : kLipFeatures) x.push_back(m.normalised[d].value_or(0.0));
             if (renderer) x.push_back(look(frames.front().contractions).cavity - rest_look.cavity);
             const int best = observer.answer(x);
-            out.answers.push_back({name, k, best, x});
+            out.answers.push_back({name, k, best, x, observed_code[static_cast<std::size_t>(code)]});
             ++out.stimuli[static_cast<std::size_t>(k)];
             if (best >= 0) out.rates[static_cast<std::size_t>(k)][static_cast<std::size_t>(best)] += 1.0;
         }
@@ -444,6 +453,23 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
         out.correct.push_back(row[static_cast<std::size_t>(k)]);
         out.mean_correct += row[static_cast<std::size_t>(k)] / kClasses;
     }
+    int observed_classes = 0;
+    for (int k = 0; k < kClasses; ++k) {
+        int n = 0, hits = 0;
+        for (const auto& a : out.answers)
+            if (a.presented == k && a.observed) {
+                ++n;
+                hits += a.answered == k ? 1 : 0;
+            }
+        if (n == 0) {
+            out.correct_observed.emplace_back();
+            continue;
+        }
+        out.correct_observed.emplace_back(static_cast<double>(hits) / n);
+        out.mean_correct_observed += *out.correct_observed.back();
+        ++observed_classes;
+    }
+    if (observed_classes) out.mean_correct_observed /= observed_classes;
     return out;
 }
 

@@ -96,18 +96,38 @@ struct IdentifyReport {
     std::vector<double> spread;                    //!< per feature
     std::vector<double> correct;                   //!< per class: rates[i][i]
     double mean_correct = 0;
+    //! The same over the observed stimuli only (Answer::observed): per class (empty: the class
+    //! has none) and the mean over the classes that have some.
+    std::vector<std::optional<double>> correct_observed;
+    double mean_correct_observed = 0;
     //! The observer on the real key postures, leave one out: per class and mean (classes with
     //! one sample or none are left out of the mean).
     std::vector<std::optional<double>> real_correct;
     double real_mean_correct = 0;
-    //! Per stimulus: code, presented class index, answered class index, its features.
+    //! Per stimulus: code, presented class index, answered class index, its features, and
+    //! whether the corpus holds real key postures of its viseme (false: the library's entry was
+    //! filled from its lip class or the starter, so the stimulus shows no observation of it).
     struct Answer {
         std::string code;
         int presented = 0, answered = -1;
         std::vector<double> features;
+        bool observed = false;
     };
     std::vector<Answer> answers;
+    //! Per real key posture behind the centroids: its phone label, clip, frame, class, features.
+    struct RealSample {
+        std::string label, clip;
+        int frame = 0, cls = 0;
+        std::vector<double> features;
+    };
+    std::vector<RealSample> real;
 };
+
+//! The observer's answer: the index of the class whose centroid is nearest to `x`, each feature
+//! in units of `spread`; classes with an empty centroid are skipped; -1 when none has one.
+//! \pre every non-empty centroid, `x` and `spread` have the same size.
+int nearest_centroid(const std::vector<std::vector<double>>& centroids, const std::vector<double>& spread,
+                     const std::vector<double>& x);
 
 //! The test of `lib` on `face` against centroids from `corpus` (its pooled real key postures
 //! with their observations; with options.appearance, the clips' videos for the mouth crops).

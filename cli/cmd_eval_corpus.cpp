@@ -161,32 +161,41 @@ void add_identify(CLI::App& eval, Report& report) {
         for (const auto& f : mine.features) features += (features.empty() ? "" : ", ") + f;
         report.lines.push_back("identification of the eight Table 2 classes on " + face.rig.id +
                                " (machine observer: nearest real-clip centroid of " + features + ")");
-        report.lines.push_back("class        stimuli  real  built %  starter %  paper %  observer on real (leave one out) %");
+        report.lines.push_back("class        stimuli  real  built %  observed %  starter %  paper %  observer on real (leave one out) %");
         ordered_json rows = ordered_json::array();
         for (std::size_t k = 0; k < mine.classes.size(); ++k) {
             const auto& rc = mine.real_correct[k];
+            const auto& oc = mine.correct_observed[k];
             report.lines.push_back(padded(mine.classes[k], 13) + padded(std::to_string(mine.stimuli[k]), 9) +
                                    padded(std::to_string(mine.real_samples[k]), 6) + padded(percent(mine.correct[k]), 9) +
-                                   padded(percent(ref.correct[k]), 11) + padded(paper_rate(k), 9) +
-                                   (rc ? percent(*rc) : "-"));
+                                   padded(oc ? percent(*oc) : "-", 12) + padded(percent(ref.correct[k]), 11) +
+                                   padded(paper_rate(k), 9) + (rc ? percent(*rc) : "-"));
             rows.push_back({{"class", mine.classes[k]}, {"stimuli", mine.stimuli[k]},
                             {"real_samples", mine.real_samples[k]}, {"built", mine.correct[k]},
+                            {"built_observed", oc ? ordered_json(*oc) : ordered_json(nullptr)},
                             {"starter", ref.correct[k]}, {"rates", mine.rates[k]},
                             {"centroid", mine.centroids[k]},
                             {"real_leave_one_out", rc ? ordered_json(*rc) : ordered_json(nullptr)}});
         }
         report.lines.push_back(padded("mean", 28) + padded(percent(mine.mean_correct), 9) +
-                               padded(percent(ref.mean_correct), 20) + percent(mine.real_mean_correct));
+                               padded(percent(mine.mean_correct_observed), 12) + padded(percent(ref.mean_correct), 20) +
+                               percent(mine.real_mean_correct));
+        report.lines.push_back("(observed: only the stimuli of visemes the clips hold key postures of; * below: filled, not observed)");
         std::string answers = "answers (built):";
         ordered_json stim = ordered_json::array();
         for (const auto& a : mine.answers) {
-            answers += " " + a.code + "->" + (a.answered >= 0 ? mine.classes[static_cast<std::size_t>(a.answered)] : "?");
+            answers += " " + a.code + (a.observed ? "" : "*") + "->" +
+                       (a.answered >= 0 ? mine.classes[static_cast<std::size_t>(a.answered)] : "?");
             stim.push_back({{"code", a.code}, {"presented", mine.classes[static_cast<std::size_t>(a.presented)]},
                             {"answered", a.answered >= 0 ? ordered_json(mine.classes[static_cast<std::size_t>(a.answered)])
                                                          : ordered_json(nullptr)},
-                            {"features", a.features}});
+                            {"features", a.features}, {"observed", a.observed}});
         }
         report.lines.push_back(answers);
+        ordered_json real = ordered_json::array();
+        for (const auto& r : mine.real)
+            real.push_back({{"label", r.label}, {"clip", r.clip}, {"frame", r.frame},
+                            {"class", mine.classes[static_cast<std::size_t>(r.cls)]}, {"features", r.features}});
         if (!o->image.empty()) {
             render::write_png(o->image, media::confusion_matrix_image(mine.classes, mine.rates,
                                                                        "oris identification, " + face.rig.id +
@@ -194,8 +203,9 @@ void add_identify(CLI::App& eval, Report& report) {
             report.lines.push_back("wrote " + o->image);
         }
         report.summary = {{"command", "eval identify"}, {"rig", face.rig.id}, {"features", mine.features},
-                          {"spread", mine.spread}, {"classes", rows}, {"stimuli", stim},
-                          {"mean_built", mine.mean_correct}, {"mean_starter", ref.mean_correct},
+                          {"spread", mine.spread}, {"classes", rows}, {"stimuli", stim}, {"real", real},
+                          {"mean_built", mine.mean_correct}, {"mean_built_observed", mine.mean_correct_observed},
+                          {"mean_starter", ref.mean_correct},
                           {"real_leave_one_out_mean", mine.real_mean_correct}};
         if (!o->image.empty()) report.summary["image"] = o->image;
     });

@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 #include <initializer_list>
 #include <vector>
 
@@ -104,6 +107,72 @@ TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
     EXPECT_EQ(parse_resynth_library("others"), ResynthLibrary::Others);
     EXPECT_EQ(parse_resynth_library("all"), ResynthLibrary::All);
     EXPECT_THROW(parse_resynth_library("mine"), oris::InvalidInput);
+}
+
+TEST(EvalCorpus, NearestCentroidSkipsEmptyClassesAndScalesBySpread) {
+    const std::vector<std::vector<double>> c{{0.0, 0.0}, {}, {1.0, 10.0}};
+    EXPECT_EQ(nearest_centroid(c, {1.0, 1.0}, {0.6, 4.0}), 0);
+    EXPECT_EQ(nearest_centroid(c, {1.0, 100.0}, {0.6, 4.0}), 2) << "the second feature is worth little";
+    EXPECT_EQ(nearest_centroid({{}, {}}, {1.0}, {0.0}), -1);
+}
+
+// The identification test on three s1 clips (geometry only, to stay quick; `ctest -L eval` runs
+// the whole test with the cavity): the report is self-consistent, i.e. every answer is the
+// nearest of the reported centroids to the reported features, the rates are the answers' shares,
+// and a stimulus is "observed" exactly when the clips hold key postures of its viseme.
+TEST(EvalCorpus, IdentificationReportRoundTrips) {
+    const auto clips = s1_clips({"s1_bbas3a", "s1_bgah3a", "s1_bwig2p"});
+    const auto face = test::rigged("makehuman");
+    const auto o = makehuman_options();
+    const auto built = build_from_clips(face, clips, o.corpus);
+    IdentifyOptions io;
+    io.appearance = false;
+    const auto r = evaluate_identification(face, built.report.library, built, io);
+    constexpr std::size_t kClasses = 8;
+    ASSERT_EQ(r.classes.size(), kClasses);
+    ASSERT_EQ(r.features.size(), 3u);
+    ASSERT_EQ(r.centroids.size(), kClasses);
+    EXPECT_EQ(r.classes[0], "m p b");
+    int samples = 0;
+    for (std::size_t k = 0; k < kClasses; ++k) {
+        EXPECT_EQ(r.centroids[k].empty(), r.real_samples[k] == 0) << r.classes[k];
+        samples += r.real_samples[k];
+    }
+    EXPECT_EQ(static_cast<std::size_t>(samples), r.real.size());
+    std::set<std::string> observed_labels;
+    for (const auto& s : r.real) {
+        observed_labels.insert(s.label);
+        EXPECT_EQ(s.features.size(), r.features.size());
+    }
+    ASSERT_EQ(r.answers.size(), 16u) << "the 16 visemes of Table 2";
+    std::vector<int> presented(kClasses, 0), hits(kClasses, 0);
+    for (const auto& a : r.answers) {
+        EXPECT_EQ(a.answered, nearest_centroid(r.centroids, r.spread, a.features)) << a.code;
+        EXPECT_EQ(a.observed, observed_labels.count(a.code) > 0) << a.code;
+        ++presented[static_cast<std::size_t>(a.presented)];
+        hits[static_cast<std::size_t>(a.presented)] += a.answered == a.presented ? 1 : 0;
+    }
+    double mean = 0;
+    for (std::size_t k = 0; k < kClasses; ++k) {
+        EXPECT_EQ(presented[k], r.stimuli[k]);
+        EXPECT_NEAR(r.correct[k], static_cast<double>(hits[k]) / presented[k], kExact) << r.classes[k];
+        double row = 0;
+        for (double v : r.rates[k]) row += v;
+        EXPECT_NEAR(row, 1.0, kExact) << r.classes[k];
+        mean += r.correct[k] / kClasses;
+    }
+    EXPECT_NEAR(r.mean_correct, mean, kExact);
+    // /m/ is in no GRID sentence: its stimulus is a filled entry, never an observation.
+    const auto m = std::find_if(r.answers.begin(), r.answers.end(), [](const auto& a) { return a.code == "m"; });
+    ASSERT_NE(m, r.answers.end());
+    EXPECT_FALSE(m->observed);
+    // Every class's centroid, presented as a stimulus, is answered as its own class.
+    for (std::size_t k = 0; k < kClasses; ++k)
+        if (!r.centroids[k].empty()) {
+            EXPECT_EQ(nearest_centroid(r.centroids, r.spread, r.centroids[k]), static_cast<int>(k)) << r.classes[k];
+        }
+    std::printf("[ identify ] 3 clips, geometry: mean %.0f %%, observed stimuli %.0f %%\n", 100 * r.mean_correct,
+                100 * r.mean_correct_observed);
 }
 
 }  // namespace

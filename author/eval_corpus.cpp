@@ -284,15 +284,15 @@ struct Observer {
     std::vector<double> spread;                                  // per feature
 
     // Centroids (per-feature medians) and the pooled within-class spread of `real` (class,
-    // features), leaving out sample `skip`.
+    // features), leaving out the samples `skip` marks (none when empty).
     Observer(const std::vector<std::pair<int, std::vector<double>>>& real, std::size_t features,
-             std::size_t skip = static_cast<std::size_t>(-1))
+             const std::vector<bool>& skip = {})
         : centroid(kClasses), spread(features, 1.0) {
         std::vector<std::vector<double>> deviations(features);
         for (int k = 0; k < kClasses; ++k) {
             std::vector<std::vector<double>> v(features);
             for (std::size_t i = 0; i < real.size(); ++i)
-                if (i != skip && real[i].first == k)
+                if ((skip.empty() || !skip[i]) && real[i].first == k)
                     for (std::size_t f = 0; f < features; ++f) v[f].push_back(real[i].second[f]);
             if (v.empty() || v[0].empty()) continue;
             std::vector<double> c(features);
@@ -371,7 +371,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                 if (a == looks.end()) continue;
                 x.push_back(a->second.cavity);
             }
-            out.real.push_back({t.label, o.clip, o.frame, *k - 'a', x});
+            out.real.push_back({t.label, o.clip, o.frame, *k - 'a', x, o.normalised});
             real.emplace_back(*k - 'a', std::move(x));
         }
     }
@@ -381,14 +381,24 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
         out.real_samples.push_back(static_cast<int>(std::count_if(real.begin(), real.end(), [&](const auto& r) { return r.first == k; })));
         out.centroids.push_back(observer.centroid[static_cast<std::size_t>(k)].value_or(std::vector<double>{}));
     }
-    // How well the observer reads the real talker: each key posture against the others' centroids.
+    // How well the observer reads the real talker, leave one clip out: each clip's key postures
+    // against the centroids and spread of the other clips' (a clip's postures share its neutral
+    // and face scale, so leaving out one posture alone would leak); a class no other clip shows
+    // is not counted.
     {
         std::vector<int> hits(kClasses, 0), n(kClasses, 0);
-        for (std::size_t i = 0; i < real.size(); ++i) {
-            const int k = real[i].first;
-            if (out.real_samples[static_cast<std::size_t>(k)] < 2) continue;
-            ++n[static_cast<std::size_t>(k)];
-            if (Observer(real, nf, i).answer(real[i].second) == k) ++hits[static_cast<std::size_t>(k)];
+        std::map<std::string, std::vector<std::size_t>> by_clip;
+        for (std::size_t i = 0; i < real.size(); ++i) by_clip[out.real[i].clip].push_back(i);
+        for (const auto& [clip, members] : by_clip) {
+            std::vector<bool> skip(real.size(), false);
+            for (std::size_t i : members) skip[i] = true;
+            const Observer others(real, nf, skip);
+            for (std::size_t i : members) {
+                const int k = real[i].first;
+                if (!others.centroid[static_cast<std::size_t>(k)]) continue;
+                ++n[static_cast<std::size_t>(k)];
+                if (others.answer(real[i].second) == k) ++hits[static_cast<std::size_t>(k)];
+            }
         }
         int classes = 0;
         for (int k = 0; k < kClasses; ++k) {
@@ -441,7 +451,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
             for (LipDim d : kLipFeatures) x.push_back(m.normalised[d].value_or(0.0));
             if (renderer) x.push_back(look(frames.front().contractions).cavity - rest_look.cavity);
             const int best = observer.answer(x);
-            out.answers.push_back({name, k, best, x, observed_code[static_cast<std::size_t>(code)]});
+            out.answers.push_back({name, k, best, x, observed_code[static_cast<std::size_t>(code)], m.normalised});
             ++out.stimuli[static_cast<std::size_t>(k)];
             if (best >= 0) out.rates[static_cast<std::size_t>(k)][static_cast<std::size_t>(best)] += 1.0;
         }

@@ -78,7 +78,7 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
 //! outer lip contour, per face scale squared, as the change from the face's closed neutral mouth)
 //! on the video's mouth crops and on a render of the rig framed the same way. Each feature is divided by the real key postures' within-class spread
 //! (1.4826 x MAD, pooled over the classes). The observer is measured on the real key postures
-//! too (leave one out: each classified against the centroids of all the others): how well it
+//! too (leave one clip out: each clip's against the centroids of the other clips'): how well it
 //! reads the real talker, the ceiling of what the rig can be scored at.
 struct IdentifyOptions {
     bool appearance = true;                   //!< add the mouth-crop appearance feature (cavity)
@@ -100,8 +100,8 @@ struct IdentifyReport {
     //! has none) and the mean over the classes that have some.
     std::vector<std::optional<double>> correct_observed;
     double mean_correct_observed = 0;
-    //! The observer on the real key postures, leave one out: per class and mean (classes with
-    //! one sample or none are left out of the mean).
+    //! The observer on the real key postures, leave one clip out: per class and mean (classes
+    //! no other clip shows are left out of the mean).
     std::vector<std::optional<double>> real_correct;
     double real_mean_correct = 0;
     //! Per stimulus: code, presented class index, answered class index, its features, and
@@ -112,13 +112,16 @@ struct IdentifyReport {
         int presented = 0, answered = -1;
         std::vector<double> features;
         bool observed = false;
+        LipDimensions dims;  //!< every normalised lip dimension of the stimulus (diagnostics)
     };
     std::vector<Answer> answers;
-    //! Per real key posture behind the centroids: its phone label, clip, frame, class, features.
+    //! Per real key posture behind the centroids: its phone label, clip, frame, class, features,
+    //! and every normalised lip dimension the track gives it (diagnostics).
     struct RealSample {
         std::string label, clip;
         int frame = 0, cls = 0;
         std::vector<double> features;
+        LipDimensions dims;
     };
     std::vector<RealSample> real;
 };

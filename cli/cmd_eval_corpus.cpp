@@ -12,6 +12,7 @@
 #include "rig/mouth_parts.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/json_io.h"
 
 namespace oris::cli {
 namespace {
@@ -161,7 +162,7 @@ void add_identify(CLI::App& eval, Report& report) {
         for (const auto& f : mine.features) features += (features.empty() ? "" : ", ") + f;
         report.lines.push_back("identification of the eight Table 2 classes on " + face.rig.id +
                                " (machine observer: nearest real-clip centroid of " + features + ")");
-        report.lines.push_back("class        stimuli  real  built %  observed %  starter %  paper %  observer on real (leave one out) %");
+        report.lines.push_back("class        stimuli  real  built %  observed %  starter %  paper %  observer on real (leave one clip out) %");
         ordered_json rows = ordered_json::array();
         for (std::size_t k = 0; k < mine.classes.size(); ++k) {
             const auto& rc = mine.real_correct[k];
@@ -189,13 +190,15 @@ void add_identify(CLI::App& eval, Report& report) {
             stim.push_back({{"code", a.code}, {"presented", mine.classes[static_cast<std::size_t>(a.presented)]},
                             {"answered", a.answered >= 0 ? ordered_json(mine.classes[static_cast<std::size_t>(a.answered)])
                                                          : ordered_json(nullptr)},
-                            {"features", a.features}, {"observed", a.observed}});
+                            {"features", a.features}, {"observed", a.observed},
+                            {"normalised", jsonio::lip_dims_to_json(a.dims, "stimulus " + a.code)}});
         }
         report.lines.push_back(answers);
         ordered_json real = ordered_json::array();
         for (const auto& r : mine.real)
             real.push_back({{"label", r.label}, {"clip", r.clip}, {"frame", r.frame},
-                            {"class", mine.classes[static_cast<std::size_t>(r.cls)]}, {"features", r.features}});
+                            {"class", mine.classes[static_cast<std::size_t>(r.cls)]}, {"features", r.features},
+                            {"normalised", jsonio::lip_dims_to_json(r.dims, r.clip)}});
         if (!o->image.empty()) {
             render::write_png(o->image, media::confusion_matrix_image(mine.classes, mine.rates,
                                                                        "oris identification, " + face.rig.id +

@@ -23,10 +23,15 @@ foreach(face makehuman mediapipe)
   add_test(NAME eval_resynth_across_talkers_${face}
            COMMAND oris eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
                    --manifest ${PROJECT_SOURCE_DIR}/samples/grid/six_talkers.tsv --jobs 2)
+  set_tests_properties(eval_resynth_within_talker_${face} eval_resynth_across_talkers_${face}
+                       PROPERTIES LABELS eval)
+endforeach()
+# The identification test on every bundled face (README's table); the report's consistency is
+# checked by EvalCorpus.IdentificationReportRoundTrips in author_test.
+foreach(face makehuman mediapipe ict)
   add_test(NAME eval_identify_${face}
            COMMAND oris eval identify --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
                    --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2
                    --image ${CMAKE_CURRENT_BINARY_DIR}/identify_confusion_${face}.png)
-  set_tests_properties(eval_resynth_within_talker_${face} eval_resynth_across_talkers_${face}
-                       eval_identify_${face} PROPERTIES LABELS eval)
+  set_tests_properties(eval_identify_${face} PROPERTIES LABELS eval)
 endforeach()

@@ -142,7 +142,8 @@ TEST(EvalCorpus, IdentificationReportRoundTrips) {
     std::set<std::string> observed_labels;
     for (const auto& s : r.real) {
         observed_labels.insert(s.label);
-        EXPECT_EQ(s.features.size(), r.features.size());
+        ASSERT_EQ(s.features.size(), r.features.size());
+        EXPECT_EQ(s.features[1], s.dims[LipDim::Openness].value_or(-1.0)) << "the features are the track's";
     }
     ASSERT_EQ(r.answers.size(), 16u) << "the 16 visemes of Table 2";
     std::vector<int> presented(kClasses, 0), hits(kClasses, 0);

@@ -17,6 +17,7 @@ figures (the "observer on real" mean and the "built" mean the command prints).
     build/oris eval identify --rig samples/makehuman/rig.json \\
         --manifest samples/grid/s1_clips.tsv --jobs 2 --json > ident.json
     python3 samples/tools/identify_observers.py ident.json
+    python3 samples/tools/identify_observers.py --check ident.json   # the CTest case
 
 Standard library only.
 """
@@ -197,7 +198,45 @@ def main(path):
     print("%-58s %9.0f%%" % ("  the same choice, nested (its honest figure)", 100 * class_mean(hits)))
 
 
+# Rates are fractions of 16 stimuli and of 77 real key postures: equal up to rounding.
+CHECK_TOLERANCE = 1e-9
+
+
+def check(path):
+    """Exit 1 unless this re-implementation of the command's observer gives the command's own
+    figures: every stimulus's answer, the per-class and mean rates, and the real leave-one-clip-
+    out mean (the CTest case eval_identify_<face> runs this)."""
+    summary = json.load(open(path))
+    with_cavity = "cavity" in summary["features"]
+    samples = [{"class": r["class"], "label": r["label"], "clip": r["clip"], "x": vector(r, with_cavity)}
+               for r in summary["real"]]
+    cols = [0, 1, 2] + ([3] if with_cavity else [])
+    problems = []
+    obs = Observer(samples, cols, "centroid")
+    for s in summary["stimuli"]:
+        a = obs.answer(vector(s, with_cavity))
+        if a != s["answered"]:
+            problems.append("stimulus %s: the command answered %s, the re-implementation %s" % (s["code"], s["answered"], a))
+    stim = stimuli_rate(summary, samples, obs, with_cavity)
+    if abs(stim - summary["mean_built"]) > CHECK_TOLERANCE:
+        problems.append("mean: the command %.4f, the re-implementation %.4f" % (summary["mean_built"], stim))
+    loco = real_loco(samples, lambda t: Observer(t, cols, "centroid"))
+    if abs(loco - summary["real_leave_one_out_mean"]) > CHECK_TOLERANCE:
+        problems.append("real leave one clip out: the command %.4f, the re-implementation %.4f"
+                        % (summary["real_leave_one_out_mean"], loco))
+    for p in problems:
+        print("identify_observers --check: " + p, file=sys.stderr)
+    if problems:
+        sys.exit(1)
+    print("%s: the re-implemented observer gives the command's answers (mean %.0f %%, real %.0f %%)"
+          % (summary["rig"], 100 * stim, 100 * loco))
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
-        sys.exit("usage: identify_observers.py ident.json  (the --json of oris eval identify)")
-    main(sys.argv[1])
+    args = sys.argv[1:]
+    if len(args) == 2 and args[0] == "--check":
+        check(args[1])
+    elif len(args) == 1:
+        main(args[0])
+    else:
+        sys.exit("usage: identify_observers.py [--check] ident.json  (the --json of oris eval identify)")

@@ -26,12 +26,18 @@ foreach(face makehuman mediapipe)
   set_tests_properties(eval_resynth_within_talker_${face} eval_resynth_across_talkers_${face}
                        PROPERTIES LABELS eval)
 endforeach()
-# The identification test on every bundled face (README's table); the report's consistency is
-# checked by EvalCorpus.IdentificationReportRoundTrips in author_test.
+# The identification test on every bundled face (README's table: the image and the --json land
+# in this build directory). With Python, samples/tools/identify_observers.py --check then
+# re-implements the observer from the --json alone and fails unless it gives the command's
+# answers, rates and leave-one-clip-out figure; EvalCorpus.IdentificationReportRoundTrips in
+# author_test checks the report's consistency through the API.
+find_package(Python3 COMPONENTS Interpreter)
 foreach(face makehuman mediapipe ict)
-  add_test(NAME eval_identify_${face}
-           COMMAND oris eval identify --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
-                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2
-                   --image ${CMAKE_CURRENT_BINARY_DIR}/identify_confusion_${face}.png)
+  set(identify_json ${CMAKE_CURRENT_BINARY_DIR}/identify_${face}.json)
+  set(identify_cmd "$<TARGET_FILE:oris> eval identify --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2 --image ${CMAKE_CURRENT_BINARY_DIR}/identify_confusion_${face}.png --json > ${identify_json}")
+  if(Python3_FOUND)
+    string(APPEND identify_cmd " && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/samples/tools/identify_observers.py --check ${identify_json}")
+  endif()
+  add_test(NAME eval_identify_${face} COMMAND sh -c "${identify_cmd}")
   set_tests_properties(eval_identify_${face} PROPERTIES LABELS eval)
 endforeach()

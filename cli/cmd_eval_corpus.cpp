@@ -137,7 +137,7 @@ void add_identify(CLI::App& eval, Report& report) {
     cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
     cmd->add_option("--image", o->image, "write the confusion matrix of the built library (PNG)");
     cmd->add_flag("--no-appearance", o->no_appearance,
-                  "lip dimensions only (no mouth-crop cavity and teeth features)");
+                  "lip dimensions only (no mouth-crop cavity feature)");
     cmd->callback([o, &report] {
         std::vector<author::ClipSpec> clips;
         if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);

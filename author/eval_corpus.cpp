@@ -284,15 +284,15 @@ struct Observer {
     std::vector<double> spread;                                  // per feature
 
     // Centroids (per-feature medians) and the pooled within-class spread of `real` (class,
-    // features), leaving out sample `skip`.
+    // features), leaving out the samples `skip` marks (none when empty).
     Observer(const std::vector<std::pair<int, std::vector<double>>>& real, std::size_t features,
-             std::size_t skip = static_cast<std::size_t>(-1))
+             const std::vector<bool>& skip = {})
         : centroid(kClasses), spread(features, 1.0) {
         std::vector<std::vector<double>> deviations(features);
         for (int k = 0; k < kClasses; ++k) {
             std::vector<std::vector<double>> v(features);
             for (std::size_t i = 0; i < real.size(); ++i)
-                if (i != skip && real[i].first == k)
+                if ((skip.empty() || !skip[i]) && real[i].first == k)
                     for (std::size_t f = 0; f < features; ++f) v[f].push_back(real[i].second[f]);
             if (v.empty() || v[0].empty()) continue;
             std::vector<double> c(features);
@@ -307,22 +307,28 @@ struct Observer {
     }
 
     int answer(const std::vector<double>& x) const {
-        int best = -1;
-        double best_d = 0;
-        for (int j = 0; j < kClasses; ++j) {
-            const auto& c = centroid[static_cast<std::size_t>(j)];
-            if (!c) continue;
-            const double d = distance2(x, *c, spread);
-            if (best < 0 || d < best_d) {
-                best = j;
-                best_d = d;
-            }
-        }
-        return best;
+        std::vector<std::vector<double>> c;
+        for (const auto& k : centroid) c.push_back(k.value_or(std::vector<double>{}));
+        return nearest_centroid(c, spread, x);
     }
 };
 
 }  // namespace
+
+int nearest_centroid(const std::vector<std::vector<double>>& centroids, const std::vector<double>& spread,
+                     const std::vector<double>& x) {
+    int best = -1;
+    double best_d = 0;
+    for (std::size_t j = 0; j < centroids.size(); ++j) {
+        if (centroids[j].empty()) continue;
+        const double d = distance2(x, centroids[j], spread);
+        if (best < 0 || d < best_d) {
+            best = static_cast<int>(j);
+            best_d = d;
+        }
+    }
+    return best;
+}
 
 IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                        const library::VisemeLibrary& lib,
@@ -348,9 +354,11 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                                           : std::map<std::string, MouthAppearance>{};
     const auto set = speech::parse_phone_set(corpus.pooled.phone_set);
     std::vector<std::pair<int, std::vector<double>>> real;
+    std::vector<bool> observed_code(library::kVisemeCount, false);
     for (const auto& t : corpus.pooled.targets) {
         const auto code = speech::map_phone(t.label, set);
         if (!code) continue;
+        if (!t.observations.empty()) observed_code[static_cast<std::size_t>(*code)] = true;
         const auto k = speech::perceptual_class(*code);
         if (!k) continue;
         for (const auto& o : t.observations) {
@@ -363,6 +371,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
                 if (a == looks.end()) continue;
                 x.push_back(a->second.cavity);
             }
+            out.real.push_back({t.label, o.clip, o.frame, *k - 'a', x, o.normalised});
             real.emplace_back(*k - 'a', std::move(x));
         }
     }
@@ -372,14 +381,24 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
         out.real_samples.push_back(static_cast<int>(std::count_if(real.begin(), real.end(), [&](const auto& r) { return r.first == k; })));
         out.centroids.push_back(observer.centroid[static_cast<std::size_t>(k)].value_or(std::vector<double>{}));
     }
-    // How well the observer reads the real talker: each key posture against the others' centroids.
+    // How well the observer reads the real talker, leave one clip out: each clip's key postures
+    // against the centroids and spread of the other clips' (a clip's postures share its neutral
+    // and face scale, so leaving out one posture alone would leak); a class no other clip shows
+    // is not counted.
     {
         std::vector<int> hits(kClasses, 0), n(kClasses, 0);
-        for (std::size_t i = 0; i < real.size(); ++i) {
-            const int k = real[i].first;
-            if (out.real_samples[static_cast<std::size_t>(k)] < 2) continue;
-            ++n[static_cast<std::size_t>(k)];
-            if (Observer(real, nf, i).answer(real[i].second) == k) ++hits[static_cast<std::size_t>(k)];
+        std::map<std::string, std::vector<std::size_t>> by_clip;
+        for (std::size_t i = 0; i < real.size(); ++i) by_clip[out.real[i].clip].push_back(i);
+        for (const auto& [clip, members] : by_clip) {
+            std::vector<bool> skip(real.size(), false);
+            for (std::size_t i : members) skip[i] = true;
+            const Observer others(real, nf, skip);
+            for (std::size_t i : members) {
+                const int k = real[i].first;
+                if (!others.centroid[static_cast<std::size_t>(k)]) continue;
+                ++n[static_cast<std::size_t>(k)];
+                if (others.answer(real[i].second) == k) ++hits[static_cast<std::size_t>(k)];
+            }
         }
         int classes = 0;
         for (int k = 0; k < kClasses; ++k) {
@@ -432,7 +451,7 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
             for (LipDim d : kLipFeatures) x.push_back(m.normalised[d].value_or(0.0));
             if (renderer) x.push_back(look(frames.front().contractions).cavity - rest_look.cavity);
             const int best = observer.answer(x);
-            out.answers.push_back({name, k, best, x});
+            out.answers.push_back({name, k, best, x, observed_code[static_cast<std::size_t>(code)], m.normalised});
             ++out.stimuli[static_cast<std::size_t>(k)];
             if (best >= 0) out.rates[static_cast<std::size_t>(k)][static_cast<std::size_t>(best)] += 1.0;
         }
@@ -444,6 +463,23 @@ IdentifyReport evaluate_identification(const rig::RiggedFace& face,
         out.correct.push_back(row[static_cast<std::size_t>(k)]);
         out.mean_correct += row[static_cast<std::size_t>(k)] / kClasses;
     }
+    int observed_classes = 0;
+    for (int k = 0; k < kClasses; ++k) {
+        int n = 0, hits = 0;
+        for (const auto& a : out.answers)
+            if (a.presented == k && a.observed) {
+                ++n;
+                hits += a.answered == k ? 1 : 0;
+            }
+        if (n == 0) {
+            out.correct_observed.emplace_back();
+            continue;
+        }
+        out.correct_observed.emplace_back(static_cast<double>(hits) / n);
+        out.mean_correct_observed += *out.correct_observed.back();
+        ++observed_classes;
+    }
+    if (observed_classes) out.mean_correct_observed /= observed_classes;
     return out;
 }
 

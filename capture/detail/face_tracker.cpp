@@ -113,6 +113,11 @@ struct FaceTracker::Impl {
             roi = r & roi;
             if (roi.width < 80 || roi.height < 80) roi = cv::Rect(0, 0, grey.cols, grey.rows);
         }
+        // A region of one grey level (an MPEG stream cut before its key frame decodes to a flat
+        // grey picture) has no gradient, so the HOG detector cannot find anything in it.
+        double lo = 0, hi = 0;
+        cv::minMaxLoc(grey(roi), &lo, &hi);
+        if (lo == hi) return std::nullopt;
         std::vector<dlib::rectangle> faces;
         for (const auto& f : detector->detect(grey(roi))) faces.emplace_back(f.left, f.top, f.right, f.bottom);
         if (faces.empty()) return std::nullopt;

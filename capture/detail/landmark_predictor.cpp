@@ -413,8 +413,11 @@ public:
         const BoxTransform T{M(0, 0), M(0, 1), M(1, 0), M(1, 1), B(0), B(1)};
         const GreyView img{grey.data, grey.step[0], grey.cols, grey.rows};
         const ShapeModelView& m = model_->view();
-        std::vector<float> feature(static_cast<std::size_t>(m.max_features));
-        std::vector<const float*> leaf(static_cast<std::size_t>(m.max_trees + kPrefetchAhead));
+        // Scratch kept per thread (a predictor may serve several): no allocation per frame.
+        thread_local std::vector<float> feature;
+        thread_local std::vector<const float*> leaf;
+        feature.resize(std::max(feature.size(), static_cast<std::size_t>(m.max_features)));
+        leaf.resize(std::max(leaf.size(), static_cast<std::size_t>(m.max_trees + kPrefetchAhead)));
         float shape[kShapeCoords];
         cascade_(m, img, T, CascadeScratch{feature.data(), leaf.data()}, shape);
         // To image pixels, rounded to the nearest whole pixel as dlib's full_object_detection is.

@@ -1,7 +1,10 @@
 // The shape predictor (capture/detail/landmark_predictor.h, our cascade over dlib's repacked
-// model) against dlib's own dlib::shape_predictor on real GRID frames: the same 68 points.
+// model) against dlib's own dlib::shape_predictor on real GRID frames: the same 68 points. And
+// the face detector (capture/detail/face_detector.h, dlib's five HOG filters with the front one
+// first) against dlib's frontal_face_detector: the same largest box.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -18,6 +21,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "capture/detail/face_detector.h"
 #include "capture/detail/landmark_predictor.h"
 #include "clips.h"
 
@@ -119,6 +123,60 @@ TEST_P(PredictorMatchesDlib, SamePointsOnGridFrames) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Grid, PredictorMatchesDlib, ::testing::ValuesIn(test::grid_clips()));
+
+// The front filter first, the other four only when it finds nothing: on every frame of the
+// bundled clips (and on a flat grey frame, and the clips' frames turned upside down, where the
+// front filter finds nothing) the largest box is dlib's own, and so is finding none.
+TEST(FrontFilterFirst, SameLargestBoxAsDlibsDetector) {
+    dlib::frontal_face_detector dlib_detector = dlib::get_frontal_face_detector();
+    const auto ours = detail::make_face_detector();
+    auto largest = [](const auto& boxes) {
+        std::optional<std::array<long, 4>> best;
+        long area = -1;
+        for (const auto& b : boxes) {
+            const long l = b.left, t = b.top, r = b.right, btm = b.bottom;
+            const long a = (r - l + 1) * (btm - t + 1);
+            if (a > area) {
+                area = a;
+                best = std::array<long, 4>{l, t, r, btm};
+            }
+        }
+        return best;
+    };
+    struct Rect {
+        long left, top, right, bottom;
+    };
+    int frames = 0, found = 0;
+    auto check = [&](const cv::Mat& grey, const std::string& what) {
+        std::vector<Rect> theirs;
+        for (const auto& r : dlib_detector(dlib::cv_image<unsigned char>(grey)))
+            theirs.push_back({r.left(), r.top(), r.right(), r.bottom()});
+        const auto mine = ours->detect(grey);
+        const auto a = largest(theirs), b = largest(mine);
+        ASSERT_EQ(a.has_value(), b.has_value()) << what;
+        if (a) {
+            EXPECT_EQ(*a, *b) << what;
+            ++found;
+        }
+        ++frames;
+    };
+    check(cv::Mat(288, 360, CV_8UC1, cv::Scalar(128)), "flat grey frame");
+    for (const auto& clip : test::grid_clips()) {
+        cv::VideoCapture cap((test::data() / (clip + ".mpg")).string(), cv::CAP_FFMPEG);
+        ASSERT_TRUE(cap.isOpened());
+        cv::Mat img, grey, flipped;
+        for (int i = 0; cap.read(img) && !img.empty(); ++i) {
+            cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+            check(grey, clip + " frame " + std::to_string(i));
+            if (i % 25 == 0) {
+                cv::flip(grey, flipped, 0);
+                check(flipped, clip + " frame " + std::to_string(i) + " upside down");
+            }
+        }
+    }
+    std::cout << "[ same     ] " << frames << " frames, a face on " << found << "\n";
+    EXPECT_GT(found, 4 * kFramesPerClip - 4);
+}
 
 }  // namespace
 }  // namespace oris::capture

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+#include <vector>
 
 #include "rig/vocab/errors.h"
 
@@ -18,6 +20,7 @@ constexpr std::uint8_t kEndCode = 0xB9;
 constexpr std::uint8_t kSystemHeader = 0xBB;  // codes 0xBB..0xFF carry a 16-bit length
 constexpr std::size_t kMpeg1PackBytes = 12;   // 11172-1: '0010' SCR mux_rate, fixed size
 constexpr std::size_t kMpeg2PackBytes = 14;   // 13818-1: '01' SCR ... + pack_stuffing_length
+constexpr std::size_t kWindowBytes = 64 * 1024;  // the file is read in blocks of this size
 
 }  // namespace
 
@@ -29,15 +32,24 @@ ProgramStreamCheck check_program_stream(const std::filesystem::path& path) {
     const std::uint64_t n = std::filesystem::file_size(path, ec);
     if (ec) throw IoError(path.string() + ": cannot read its size: " + ec.message());
     c.file_bytes = n;
-    // Only the headers are read (at most 14 bytes a structure), not the payloads.
+    // Only the headers are used (at most 14 bytes a structure). They are served from a window of
+    // the file read in blocks as the walk moves forward: a seek and a read for every header cost
+    // ~2 % of a batch build's CPU (the stream's buffer is dropped and refilled at every seek).
     std::array<std::uint8_t, kMpeg2PackBytes> h{};
+    std::vector<char> window(kWindowBytes);
+    std::uint64_t window_at = 0, window_len = 0;
     auto read_at = [&](std::uint64_t at) {
         h.fill(0);
         const std::uint64_t want = std::min<std::uint64_t>(h.size(), n - at);
-        in.clear();
-        in.seekg(static_cast<std::streamoff>(at));
-        in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(want));
-        if (static_cast<std::uint64_t>(in.gcount()) != want) throw IoError(path.string() + ": read error at byte " + std::to_string(at));
+        if (at < window_at || at + want > window_at + window_len) {
+            in.clear();
+            in.seekg(static_cast<std::streamoff>(at));
+            in.read(window.data(), static_cast<std::streamsize>(std::min<std::uint64_t>(window.size(), n - at)));
+            window_at = at;
+            window_len = static_cast<std::uint64_t>(std::max<std::streamsize>(in.gcount(), 0));
+            if (window_len < want) throw IoError(path.string() + ": read error at byte " + std::to_string(at));
+        }
+        std::memcpy(h.data(), window.data() + (at - window_at), static_cast<std::size_t>(want));
         return want;
     };
     auto is_start_code = [&](std::uint64_t avail) { return avail >= 4 && h[0] == 0 && h[1] == 0 && h[2] == 1; };

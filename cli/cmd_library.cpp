@@ -160,7 +160,7 @@ void add_library_command(CLI::App& app, Report& report) {
         const Activations a = library::posture(lib, face.rig, code, mood, po->speech_weight);
         produce::PoseChannels channels;
         channels.tongue = library::tongue_posture(code);
-        channels.eyes = library::mixed_eyes(mood.weights_at(0.0));
+        channels.eyes = library::posture_channels(code, mood, po->speech_weight);
         std::optional<rig::MouthParts> parts;
         if (ext == ".png" && !po->no_parts) parts = produce::bundled_mouth_parts(face, samples_dir());
         if (parts) channels.parts = &*parts;

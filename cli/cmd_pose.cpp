@@ -63,7 +63,7 @@ void add_pose_command(CLI::App& app, Report& report) {
             a = library::posture(library::read_library(o->library), face.rig, code, mood, o->speech_weight);
             a = produce::set_on_top(a, parse_set(o->set, face.rig, &extra));
             channels.tongue = library::tongue_posture(code);
-            channels.eyes = library::mixed_eyes(mood.weights_at(0.0));
+            channels.eyes = library::posture_channels(code, mood, o->speech_weight);
         } else {
             if (!o->viseme.empty() || !o->emotion.empty())
                 throw InvalidInput("--viseme and --emotion need --library");

@@ -73,6 +73,7 @@ Activations parse_set(const std::string& spec, const rig::Rig& rig, Channels* ch
         const std::array<double, 2> r = id         ? rig.clamp(id->value)
                                          : is_tongue ? std::array<double, 2>{0.0, 1.0}
                                          : k < rig::kCheekRaiseL ? rig::kBlinkRange
+                                         : k == rig::kLipTuck    ? rig::kLipTuckRange
                                                                  : rig::kCheekRaiseRange;
         if (v < r[0] || v > r[1]) {
             throw InvalidInput("--set: " + name + "=" + value + " is out of range [" + general(r[0]) +

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "library/detail/passes.h"
+#include "library/tongue.h"
 #include "speech/phone_table.h"
 #include "speech/phonemes.h"
 #include "rig/vocab/errors.h"
@@ -419,7 +420,10 @@ std::vector<AnimationFrame> animate_at(const speech::PhonemeTimeline& timeline,
     auto speech = speech_trajectory(keys, times, options);
     enforce_closures(speech, keys, times, options.closure_window_fraction, 0.5 / options.fps);
     const auto blended = blend_emotion(speech, keys, times, mood, lib, options);
-    const auto eyes = eye_track(mood, options, times);
+    auto eyes = eye_track(mood, options, times);
+    const auto tuck = lip_tuck_track(timeline, times);  // /f v/'s lower lip (library/tongue.h)
+    for (std::size_t i = 0; i < times.size(); ++i)
+        eyes[i][rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, options.speech_weight * tuck[i]);
     std::vector<AnimationFrame> frames(times.size());
     for (std::size_t i = 0; i < times.size(); ++i) frames[i] = {times[i], blended[i], eyes[i]};
     return frames;
@@ -432,16 +436,21 @@ std::vector<rig::EyeActivations> eye_track(const EmotionTrack& mood,
     if (options.blinks && !times.empty())
         starts = blink_starts(*std::max_element(times.begin(), times.end()) + 1.0 / options.fps, options.blink);
     std::vector<rig::EyeActivations> out(times.size());
-    for (std::size_t i = 0; i < times.size(); ++i) {
-        auto e = mixed_eyes(mood.weights_at(times[i]));
-        const double closure = blink_closure(starts, times[i], options.blink);
-        for (int c : {rig::kBlinkL, rig::kBlinkR}) {
-            auto& b = e[static_cast<std::size_t>(c)];
-            b = b + closure * (1 - b);
-        }
-        out[i] = e;
-    }
+    for (std::size_t i = 0; i < times.size(); ++i) out[i] = eyes_at(mood, options, starts, times[i]);
     return out;
+}
+
+rig::EyeActivations eyes_at(const EmotionTrack& mood,
+                            const AnimateOptions& options,
+                            const std::vector<double>& starts,
+                            double t) {
+    auto e = mixed_eyes(mood.weights_at(t));
+    const double closure = blink_closure(starts, t, options.blink);
+    for (int c : {rig::kBlinkL, rig::kBlinkR}) {
+        auto& b = e[static_cast<std::size_t>(c)];
+        b = b + closure * (1 - b);
+    }
+    return e;
 }
 
 std::vector<AnimationFrame> animate(const speech::PhonemeTimeline& timeline,

@@ -135,10 +135,18 @@ std::vector<Activations> blend_emotion(const std::vector<Activations>& speech,
 struct AnimationFrame {
     double time_s = 0;
     Activations contractions;
-    //! The eyelid and cheek channels (rig/eyelids.h): the emotions' (mixed_eyes), with the blinks
-    //! closing both lids over them: blink = e + closure * (1 - e).
+    //! The face's channels (rig/eyelids.h): the emotions' eyelid and cheek channels (mixed_eyes),
+    //! with the blinks closing both lids over them: blink = e + closure * (1 - e); and the
+    //! speech's lip tuck (lip_tuck_track, library/tongue.h).
     rig::EyeActivations eyes{};
 };
+
+//! The eye channels at t: the mood's (mixed_eyes), with the blinks starting at `starts` closing
+//! both lids over them (eye_track's step at one time).
+rig::EyeActivations eyes_at(const EmotionTrack& mood,
+                            const AnimateOptions& options,
+                            const std::vector<double>& starts,
+                            double t);
 
 //! The eye channels at each time of `times`: the mood's, and blinks if options.blinks (their
 //! starts by blink_starts over the clip, which lasts until the last time plus one frame).

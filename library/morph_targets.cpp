@@ -34,9 +34,12 @@ NameSet parse_name_set(std::string_view name) {
 
 std::vector<MorphEntry> dectalk_entries(const VisemeLibrary& lib, const rig::Rig& rig) {
     std::vector<MorphEntry> out;
-    for (int code = 0; code < kVisemeCount; ++code)
+    for (int code = 0; code < kVisemeCount; ++code) {
+        rig::EyeActivations eyes{};
+        eyes[rig::kLipTuck] = lip_tuck(code);
         out.push_back({std::string(kVisemeCodes[static_cast<std::size_t>(code)]),
-                       posture(lib, rig, code, EmotionTrack{}, 1.0), {}, tongue_posture(code)});
+                       posture(lib, rig, code, EmotionTrack{}, 1.0), eyes, tongue_posture(code)});
+    }
     for (int e = 0; e < kEmotionCount; ++e) {
         EmotionTrack mood;
         mood.keys.push_back({0.0, e, 1.0});
@@ -51,18 +54,21 @@ std::vector<MorphEntry> oculus_entries(const VisemeLibrary& lib, const rig::Rig&
     const Limits limits = rig_limits(rig);
     for (int m = 0; m < speech::kMetaVisemeCount; ++m) {
         Activations sum;
+        rig::EyeActivations eyes{};  // the lip tuck, the mean over the class like the muscles
         int n = 0;
         for (int code = 0; code < kVisemeCount; ++code) {
             if (speech::meta_viseme(code) != m) continue;
             const auto& c = lib.visemes[static_cast<std::size_t>(code)].contractions;
             for (int i = 0; i < kActuatorCount; ++i) sum[i] += c[i];
+            eyes[rig::kLipTuck] += lip_tuck(code);
             ++n;
         }
         for (int i = 0; i < kActuatorCount; ++i) {
             const auto& r = limits.range[static_cast<std::size_t>(i)];
             sum[i] = n > 0 ? std::clamp(sum[i] / n, r[0], r[1]) : 0.0;
         }
-        out.push_back({std::string(kOculusTargetNames[static_cast<std::size_t>(m)]), sum});
+        eyes[rig::kLipTuck] = n > 0 ? eyes[rig::kLipTuck] / n : 0.0;
+        out.push_back({std::string(kOculusTargetNames[static_cast<std::size_t>(m)]), sum, eyes, {}});
     }
     return out;
 }
@@ -90,7 +96,7 @@ std::vector<MorphEntry> channel_entries() {
     std::vector<MorphEntry> out;
     for (int k = 0; k < rig::kEyeActuatorCount; ++k) {
         MorphEntry e{std::string(rig::kEyeActuatorNames[static_cast<std::size_t>(k)]), {}, {}, {}};
-        e.eyes[static_cast<std::size_t>(k)] = 1.0;  // the top of kBlinkRange and kCheekRaiseRange
+        e.eyes[static_cast<std::size_t>(k)] = 1.0;  // the top of kBlinkRange, kCheekRaiseRange, kLipTuckRange
         out.push_back(e);
     }
     for (int k = 0; k < rig::kTongueActuatorCount; ++k) {

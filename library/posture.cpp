@@ -1,5 +1,7 @@
 #include "library/posture.h"
 
+#include "library/tongue.h"
+
 namespace oris::library {
 
 //! A static posture (the paper's Figure 6): viseme `code` (or rest) blended with `mood` at one
@@ -19,6 +21,12 @@ Activations posture(const VisemeLibrary& lib,
     const std::vector<Key> keys{k};
     const std::vector<double> times{0.0};
     return blend_emotion({k.target}, keys, times, mood, lib, o)[0];
+}
+
+rig::EyeActivations posture_channels(int code, const EmotionTrack& mood, double speech_weight) {
+    auto eyes = mixed_eyes(mood.weights_at(0.0));
+    eyes[rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, speech_weight * lip_tuck(code));
+    return eyes;
 }
 
 }  // namespace oris::library

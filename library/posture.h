@@ -3,6 +3,7 @@
 //! pose` and `oris pose --library`.
 
 #include "library/animate.h"
+#include "library/eyes.h"
 #include "library/viseme_library.h"
 #include "library/starter.h"
 #include "rig/rig.h"
@@ -16,5 +17,10 @@ Activations posture(const VisemeLibrary& lib,
                     int code,
                     const EmotionTrack& mood,
                     double speech_weight);
+
+//! The face's channels (rig/eyelids.h) of the same posture: the mood's eyelid and cheek channels
+//! (mixed_eyes at t = 0) and the viseme's lip tuck (lip_tuck, library/tongue.h) times
+//! speech_weight, clamped to its range.
+rig::EyeActivations posture_channels(int code, const EmotionTrack& mood, double speech_weight);
 
 }  // namespace oris::library

@@ -1,6 +1,7 @@
 #include "library/tongue.h"
 
 #include <algorithm>
+#include <array>
 #include <string_view>
 
 #include "rig/vocab/errors.h"
@@ -26,24 +27,48 @@ rig::TongueActivations tongue_posture(int code) {
     return t;
 }
 
-std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
-                                                 const std::vector<double>& times) {
-    // the muscles' key and interpolation passes, the tongue's four contractions in the first
-    // four slots of the actuator vector
+double lip_tuck(int code) {
+    ORIS_CHECK(code >= 0 && code < kVisemeCount, "viseme code out of range");
+    const std::string_view c = kVisemeCodes[static_cast<std::size_t>(code)];
+    return c == "f" || c == "v" ? 1.0 : 0.0;
+}
+
+namespace {
+
+// The muscles' key and interpolation passes over channels that are not muscles: the channels'
+// targets per code in the first slots of the actuator vector, clamped to [0, 1] after.
+template <std::size_t N, class Target>
+std::vector<std::array<double, N>> channel_track(const speech::PhonemeTimeline& timeline,
+                                                 const std::vector<double>& times,
+                                                 Target target) {
+    static_assert(N <= static_cast<std::size_t>(kActuatorCount));
     VisemeLibrary none;
     auto keys = key_visemes(timeline, none);
     for (auto& k : keys) {
         k.target = Activations{};
-        const auto t = tongue_posture(k.code);
-        for (int i = 0; i < rig::kTongueActuatorCount; ++i) k.target[i] = t[static_cast<std::size_t>(i)];
+        const std::array<double, N> t = target(k.code);
+        for (std::size_t i = 0; i < N; ++i) k.target.c[i] = t[i];
     }
     AnimateOptions options;
     options.mode = TransitionMode::Interpolate;
     const auto track = speech_trajectory(keys, times, options);
-    std::vector<rig::TongueActivations> out(track.size());
+    std::vector<std::array<double, N>> out(track.size());
     for (std::size_t f = 0; f < track.size(); ++f)
-        for (int i = 0; i < rig::kTongueActuatorCount; ++i)
-            out[f][static_cast<std::size_t>(i)] = std::clamp(track[f][i], 0.0, 1.0);
+        for (std::size_t i = 0; i < N; ++i) out[f][i] = std::clamp(track[f].c[i], 0.0, 1.0);
+    return out;
+}
+
+}  // namespace
+
+std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
+                                                 const std::vector<double>& times) {
+    return channel_track<rig::kTongueActuatorCount>(timeline, times, tongue_posture);
+}
+
+std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, const std::vector<double>& times) {
+    const auto t = channel_track<1>(timeline, times, [](int code) { return std::array<double, 1>{lip_tuck(code)}; });
+    std::vector<double> out(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) out[i] = t[i][0];
     return out;
 }
 

@@ -22,4 +22,12 @@ rig::TongueActivations tongue_posture(int code);
 std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
                                                  const std::vector<double>& times);
 
+//! The lower-lip tuck (rig/eyelids.h kLipTuck, docs/model.md 6.8) of a DECtalk code: 1 for the
+//! labiodentals /f v/, whose lower lip is drawn against the upper incisors, 0 otherwise.
+//! \pre 0 <= code < kVisemeCount
+double lip_tuck(int code);
+
+//! The lip tuck at each time of `times`, keyed and interpolated as the tongue is.
+std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, const std::vector<double>& times);
+
 }  // namespace oris::library

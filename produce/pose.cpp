@@ -91,7 +91,7 @@ LibrarySheet library_sheet(const library::VisemeLibrary& lib,
     if (content == SheetContent::Visemes) {
         for (int v = 0; v < library::kVisemeCount; ++v)
             cell(library::posture(lib, face.rig, v, mood, 1.0), library::tongue_posture(v),
-                 library::mixed_eyes(mood.weights_at(0.0)),
+                 library::posture_channels(v, mood, 1.0),
                  std::string(library::kVisemeCodes[static_cast<std::size_t>(v)]), viseme_example(v));
     } else {
         for (int e = 0; e < library::kEmotionCount; ++e)

@@ -96,7 +96,9 @@ Line make_line(std::vector<glm::dvec3> pts) {
 }  // namespace
 
 double clamp_eye(int channel, double c) {
-    const auto& r = channel == kBlinkL || channel == kBlinkR ? kBlinkRange : kCheekRaiseRange;
+    const auto& r = channel == kBlinkL || channel == kBlinkR ? kBlinkRange
+                    : channel == kLipTuck                    ? kLipTuckRange
+                                                             : kCheekRaiseRange;
     return std::clamp(c, r[0], r[1]);
 }
 
@@ -174,6 +176,42 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const 
             const double b = (1 - (d / radius) * (d / radius)) * (1 - (d / radius) * (d / radius));
             raise.vertex.push_back(static_cast<int>(v));
             raise.displacement.push_back(to_mesh(glm::dvec3(0.0, kCheekRaiseFraction * s * b, 0.0)));
+        }
+    }
+
+    // The lower-lip tuck (docs/model.md 6.8): the middle of the lower lip back onto the stop plane
+    // and up a little, as the lip is drawn against the upper incisors for /f v/.
+    {
+        const glm::dvec3 right = point(48), left = point(54), outer = point(57), upper = point(62);
+        (void)point(66);
+        const double mid_x = 0.5 * (left.x + right.x), half = 0.5 * std::abs(left.x - right.x);
+        double stop = upper.z - kLipTuckBehindUpperLipFraction * s;
+        if (parts) {
+            // the front of the upper incisors, near the midline and up to the lip line
+            double front = -1e300;
+            const double incisors = 0.04 * s;
+            for (std::size_t i = 0; i < parts->rest.size(); ++i) {
+                if (parts->kind[i] != PartKind::UpperTeeth) continue;
+                const glm::dvec3 q = to_frame(parts->rest[i]);
+                if (std::abs(q.x - mid_x) < incisors) front = std::max(front, q.z);
+            }
+            if (front > -1e300) stop = front + kLipTuckClearanceMm;
+        }
+        const double reach = kLipTuckBackFraction * s, depth = kLipTuckDepthFraction * s;
+        auto& tuck = lids.basis[kLipTuck];
+        for (std::size_t v = 0; v < rest.size(); ++v) {
+            const double lower = v < rig.labels.lower.size() ? rig.labels.lower[v] : 0.0;
+            const bool excluded = v < rig.labels.excluded.size() && rig.labels.excluded[v];
+            if (region(v) > 1 || excluded || !(lower > 0)) continue;  // skin and lip of the lower face
+            const glm::dvec3& p = local[v];
+            const double back = std::min(reach, p.z - stop);
+            if (!(back > 0) || p.y > upper.y) continue;
+            const double across = 1.0 - smoothstep(kLipTuckFullWidth * half, half, std::abs(p.x - mid_x));
+            const double down = 1.0 - smoothstep(outer.y, outer.y - depth, p.y);
+            const double w = lower * across * down;
+            if (!(w > 0)) continue;
+            tuck.vertex.push_back(static_cast<int>(v));
+            tuck.displacement.push_back(to_mesh(glm::dvec3(0.0, kLipTuckRise * w * back, -w * back)));
         }
     }
     return lids;

@@ -108,13 +108,14 @@ TEST(GlbTest, EveryTargetAtWeightOneIsThePosedEntry) {
         ASSERT_EQ(model.meshes.size(), 1u);
         const auto names = test::target_names(model);
         ASSERT_EQ(names.size(), request.targets.size());
-        ASSERT_EQ(names.size(), 56u + 6u + 15u + 26u + 4u + 4u);
+        ASSERT_EQ(names.size(), 56u + 6u + 15u + 26u + 5u + 4u);
         EXPECT_EQ(names.front(), "_");
         EXPECT_EQ(names[56], "sadness");
         EXPECT_EQ(names[62], "viseme_sil");
         EXPECT_EQ(names[76], "viseme_U");
         EXPECT_EQ(names[77 + 25], "mentalis_r");
         EXPECT_EQ(names[77 + 26], "blink_l");
+        EXPECT_EQ(names[77 + 26 + 4], "lip_tuck");
         EXPECT_EQ(names.back(), "tongue_low");
         EXPECT_GT(report.sparse_targets, 0u);
 
@@ -191,6 +192,12 @@ TEST(GlbTest, DectalkEntriesAreWhatOrisPosePoses) {
         // with the tongue posture of each viseme and the eye channels of each emotion
         EXPECT_EQ(entries[static_cast<std::size_t>(library::viseme_index("th"))].tongue, library::tongue_posture(library::viseme_index("th")));
         EXPECT_EQ(entries[56 + 4].eyes, library::emotion_eyes(4));
+        // and the lip tuck of /f v/
+        EXPECT_EQ(entries[static_cast<std::size_t>(library::viseme_index("f"))].eyes[rig::kLipTuck], 1.0);
+        EXPECT_EQ(entries[static_cast<std::size_t>(library::viseme_index("p"))].eyes[rig::kLipTuck], 0.0);
+        const auto oculus = library::oculus_entries(f.lib, f.face.rig);
+        EXPECT_EQ(oculus[2].name, "viseme_FF");
+        EXPECT_EQ(oculus[2].eyes[rig::kLipTuck], 1.0);
     }
 }
 
@@ -257,6 +264,13 @@ TEST(GlbTest, MouthPartsAndEyeChannelsAreTargetsLikeTheMuscles) {
         double most = 0;
         for (float x : d) most = std::max(most, 1000.0 * std::abs(static_cast<double>(x)));
         EXPECT_GT(most, 0.03 * f.face.rig.face_scale_mm) << "blink_l moves the lid";
+        // the lip tuck draws the lower lip back: its target moves the face
+        const auto tuck = std::find(names.begin(), names.end(), "lip_tuck") - names.begin();
+        ASSERT_LT(static_cast<std::size_t>(tuck), names.size());
+        const auto dt = test::read_floats(model, face_prim.targets.at(static_cast<std::size_t>(tuck)).at("POSITION"));
+        double tucked = 0;
+        for (float x : dt) tucked = std::max(tucked, 1000.0 * std::abs(static_cast<double>(x)));
+        EXPECT_GT(tucked, 0.3) << "lip_tuck moves the lower lip";
     }
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "library/animate.h"
+#include "library/tongue.h"
 #include "rig/eyelids.h"
 #include "rig/vocab/errors.h"
 #include "support/faces.h"
@@ -70,6 +71,45 @@ TEST(Eyelids, TheCheekRaiserLiftsTheCheekAndLowerLid) {
     };
     for (int low : {40, 41, 46, 47}) EXPECT_GT(dy(low), 0.2);
     for (int up : {37, 38, 43, 44}) EXPECT_EQ(dy(up), 0.0);
+}
+
+//! The lip tuck (docs/model.md 6.8) draws the middle of the lower lip back and up (P57 at most
+//! kLipTuckBackFraction of the face scale), moves nothing of the upper lip or above the inner upper
+//! lip P62, is linear and clamps at 1; /f v/ set it, other visemes do not.
+TEST(Eyelids, TheLipTuckDrawsTheLowerLipBackAndUp) {
+    for (const auto& name : test::rig_face_names()) {
+        SCOPED_TRACE(name);
+        const auto& f = test::face(name);
+        const auto& rig = f.rig();
+        const auto lids = rig::make_eyelids(rig, f.mesh().positions);
+        const auto& rest = f.mesh().positions;
+        auto full = rest, half = rest, over = rest;
+        rig::EyeActivations c{};
+        c[rig::kLipTuck] = 1.0;
+        rig::pose_eyelids(lids, c, full);
+        c[rig::kLipTuck] = 0.5;
+        rig::pose_eyelids(lids, c, half);
+        c[rig::kLipTuck] = 4.0;
+        rig::pose_eyelids(lids, c, over);
+        EXPECT_EQ(full, over);
+        const auto p57 = static_cast<std::size_t>(rig.landmarks[57]);
+        const glm::dvec3 d = full[p57] - rest[p57];
+        EXPECT_LT(glm::dot(d, rig.frame.z), -0.5) << "P57 back";
+        EXPECT_GE(glm::dot(d, rig.frame.z), -rig::kLipTuckBackFraction * rig.face_scale_mm - 1e-9);
+        EXPECT_GT(glm::dot(d, rig.frame.y), 0.0) << "and up";
+        const double top = glm::dot(rest[static_cast<std::size_t>(rig.landmarks[62])] - rig.frame.origin, rig.frame.y);
+        for (std::size_t v = 0; v < rest.size(); ++v) {
+            ASSERT_LT(glm::length(2.0 * (half[v] - rest[v]) - (full[v] - rest[v])), 1e-9) << "linear";
+            if (full[v] == rest[v]) continue;
+            EXPECT_GT(rig.labels.lower[v], 0.0) << "vertex " << v << " is not of the lower lip";
+            EXPECT_LE(glm::dot(rest[v] - rig.frame.origin, rig.frame.y), top) << "vertex " << v;
+            EXPECT_LE(rig.labels.region[v], 1) << "vertex " << v;
+        }
+    }
+    for (int code = 0; code < kVisemeCount; ++code) {
+        const auto c = kVisemeCodes[static_cast<std::size_t>(code)];
+        EXPECT_EQ(lip_tuck(code), c == "f" || c == "v" ? 1.0 : 0.0) << c;
+    }
 }
 
 //! Blink timing: the same seed gives the same blinks; intervals average 3-4 s with spread; each

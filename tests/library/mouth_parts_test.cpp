@@ -1,9 +1,8 @@
 // Teeth, gums, tongue and eyes on every bundled face (rig/mouth_parts.h with the library's
-// starter visemes and tongue postures): no lip or skin vertex inside a tooth at rest or in any
-// starter viseme (signed distance), the lower teeth turn with the jaw exactly, /th/ puts the
+// starter visemes, tongue postures and lip tuck): no lip or skin vertex inside a tooth at rest or
+// in any starter viseme (signed distance), the lower teeth turn with the jaw exactly, /th/ puts the
 // tongue tip between the incisors, /f/ the lower lip against the upper incisors (covering their
-// edge, its surface within ~3 mm, or a lip sheet within half a lip's thickness), the eyes look
-// ahead.
+// edge, its surface within ~3 mm), the eyes look ahead.
 
 #include <gtest/gtest.h>
 
@@ -12,8 +11,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "library/posture.h"
 #include "library/starter.h"
 #include "library/tongue.h"
+#include "rig/eyelids.h"
 #include "rig/mouth_parts.h"
 #include "support/faces.h"
 
@@ -27,21 +28,26 @@ constexpr double kExactMm = 1e-9;
 constexpr double kBetweenToleranceMm = 1.0;
 // "Against" (/f v/): the lower lip covers the upper incisor edge (its top, P66, no lower than the
 // edge less kCoverToleranceMm) and its surface comes within this fraction of the face scale of the
-// edge (~3.1 mm at s = 89 mm) on a face whose lips are modelled as volumes (a mouth interior behind
-// them: MakeHuman, ICT).
+// edge (~3.1 mm at s = 89 mm), on every face: the lip tuck (rig/eyelids.h) draws the lower lip back
+// onto the incisors, so the one-sheet MediaPipe lips (no mouth interior) meet it as the lip
+// volumes of MakeHuman and ICT do.
 constexpr double kContactFraction = 0.035;
-// A face whose lips are one sheet (no mouth interior: the MediaPipe mask) has only the lips' outer
-// skin, so the edge rests against the lip's unmodelled back: it must lie behind the sheet by no
-// more than this fraction of the face scale (~6.2 mm), half an adult lower lip's soft-tissue
-// thickness (over 12 mm at labrale inferius).
-constexpr double kSheetLipThicknessFraction = 0.07;
 constexpr double kCoverToleranceMm = 0.5;
 
 struct Placed {
     const test::Face* face;
     rig::MouthParts parts;
     VisemeLibrary starter;
+    rig::Eyelids channels;  // the face's channels with the parts: the lip tuck stops at the teeth
 };
+
+// The face in viseme v (-1: rest) of the starter, with its channels (library/posture.h).
+std::vector<glm::dvec3> pose_face(const Placed& p, int v) {
+    if (v < 0) return p.face->mesh().positions;
+    auto face = p.face->deformer->pose(p.starter.visemes[static_cast<std::size_t>(v)].contractions);
+    rig::pose_eyelids(p.channels, posture_channels(v, EmotionTrack{}, 1.0), face);
+    return face;
+}
 
 const Placed& placed(const std::string& name) {
     static std::map<std::string, std::unique_ptr<Placed>> cache;
@@ -49,8 +55,9 @@ const Placed& placed(const std::string& name) {
     if (!slot) {
         const auto& f = test::face(name);
         const auto asset = rig::read_parts_asset(rig::bundled_parts_asset(test::samples()), rig::parse_unit("cm"));
-        slot = std::make_unique<Placed>(Placed{&f, rig::place_mouth_parts(f.rig(), f.mesh(), asset),
-                                               starter_library(*f.deformer)});
+        auto parts = rig::place_mouth_parts(f.rig(), f.mesh(), asset);
+        auto channels = rig::make_eyelids(f.rig(), f.mesh().positions, &parts);
+        slot = std::make_unique<Placed>(Placed{&f, std::move(parts), starter_library(*f.deformer), std::move(channels)});
     }
     return *slot;
 }
@@ -104,7 +111,7 @@ TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
         for (int v = 0; v < kVisemeCount; ++v) {
             const auto& a = p.starter.visemes[static_cast<std::size_t>(v)].contractions;
             const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
-            const auto c = rig::lip_clearance(p.parts, parts, p.face->rig(), p.face->deformer->pose(a));
+            const auto c = rig::lip_clearance(p.parts, parts, p.face->rig(), pose_face(p, v));
             EXPECT_GE(c.mm, 0.0) << kVisemeCodes[static_cast<std::size_t>(v)] << ": face vertex " << c.vertex
                                  << " is inside a tooth";
         }
@@ -127,7 +134,7 @@ TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
         for (int v = -1; v < kVisemeCount; ++v) {
             const Activations a = v < 0 ? Activations{} : p.starter.visemes[static_cast<std::size_t>(v)].contractions;
             const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, v < 0 ? rig::TongueActivations{} : tongue_posture(v));
-            const auto face = p.face->deformer->pose(a);
+            const auto face = pose_face(p, v);
             double worst = 1e300;
             int at = -1;
             for (std::size_t i = 0; i < face.size(); ++i) {
@@ -174,7 +181,7 @@ TEST(MouthParts, FPutsTheLowerLipAgainstTheUpperIncisors) {
             const auto& rig = p.face->rig();
             const int v = code(c);
             const auto& a = p.starter.visemes[static_cast<std::size_t>(v)].contractions;
-            const auto face = p.face->deformer->pose(a);
+            const auto face = pose_face(p, v);
             // the lower lip's surface: its triangles, and how near it comes to the incisor edge
             rig::MouthParts lip;
             lip.rest = face;
@@ -190,7 +197,7 @@ TEST(MouthParts, FPutsTheLowerLipAgainstTheUpperIncisors) {
                                                                           p.parts.upper_incisor_edge));
             const bool sheet = std::none_of(rig.labels.region.begin(), rig.labels.region.end(),
                                             [](unsigned char r) { return r == 2; });
-            const double bound = (sheet ? kSheetLipThicknessFraction : kContactFraction) * rig.face_scale_mm;
+            const double bound = kContactFraction * rig.face_scale_mm;
             const double cover = glm::dot(face[static_cast<std::size_t>(rig.landmarks[66])] - p.parts.upper_incisor_edge,
                                           rig.frame.y);
             std::printf("%s %s: lower lip %.2f mm from the upper incisor edge (bound %.2f, %s), its top %.2f mm above it\n",

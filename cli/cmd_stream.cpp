@@ -2,6 +2,7 @@
 // emotions, weight frames), one JSON line of morph weights per frame on stdout
 // (library/stream_session.h has the protocol).
 
+#include <cstdint>
 #include <iostream>
 
 #include "cli/common.h"
@@ -22,7 +23,8 @@ void add_stream_command(CLI::App& app, Report& report) {
                                       phone_set = "arpabet";
         double fps = 30, speech_weight = 1.0;
         std::optional<double> look_ahead;
-        bool contractions = false, stats = false;
+        bool contractions = false, stats = false, no_channels = false, no_blinks = false;
+        std::uint64_t blink_seed = 1;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("--rig", o->rig, "rig file: its clamp ranges bound the contractions")
@@ -42,6 +44,11 @@ void add_stream_command(CLI::App& app, Report& report) {
     cmd->add_option("--phones", o->phone_set, "phone set of \"phone\" events: arpabet, timit, espeak or dectalk")
         ->capture_default_str();
     cmd->add_flag("--contractions", o->contractions, "also write each frame's contractions");
+    cmd->add_flag("--no-channels", o->no_channels,
+                  "leave out each frame's eyelid, cheek, lip-tuck and tongue channels (\"channels\")");
+    cmd->add_flag("--no-blinks", o->no_blinks, "no spontaneous blinks (on by default)");
+    cmd->add_option("--blink-seed", o->blink_seed, "seed of the blink timing (the same seed, the same blinks)")
+        ->capture_default_str();
     cmd->add_flag("--stats", o->stats, "print frames and latency to stderr at the end");
     cmd->callback([o, &report] {
         library::AnimateOptions ao;
@@ -49,11 +56,14 @@ void add_stream_command(CLI::App& app, Report& report) {
         ao.mode = library::parse_transition_mode(o->mode);
         ao.interpolation = library::parse_interpolation(o->interpolation);
         ao.speech_weight = o->speech_weight;
+        ao.blinks = !o->no_blinks;
+        ao.blink.seed = o->blink_seed;
         ao.limits = library::rig_limits(rig::read_rig(o->rig));
         library::StreamSessionOptions so;
         so.names = library::morph_table(o->names);
         so.look_ahead_s = o->look_ahead;
         so.contractions = o->contractions;
+        so.channels = !o->no_channels;
         so.phone_set = speech::parse_phone_set(o->phone_set);
         library::StreamSession session(library::read_library(o->library), ao, so);
         const auto emit = [](const std::string& line) { std::cout << line << '\n'; };

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "library/detail/passes.h"
+#include "library/eyes.h"
+#include "library/tongue.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "speech/phonemes.h"
@@ -25,6 +27,11 @@ void check_time(double t, const char* what) {
     if (!std::isfinite(t) || t < 0)
         throw InvalidInput(std::string(what) + ": time " + general(t) + " is not a time >= 0 s");
 }
+
+// Blink starts are generated in chunks of at least this many seconds ahead of the pull.
+constexpr double kBlinkChunkS = 60.0;
+// The phones the tongue and lip-tuck tracks read about t (StreamAnimator::channels).
+constexpr std::size_t kChannelPhonesBefore = 16, kChannelPhonesAfter = 6;
 
 // Half-width beyond the nearest key within which coarticulation must read every key.
 double coarticulation_window(const DominanceTable& dom) {
@@ -459,6 +466,66 @@ struct StreamAnimator::State {
         for (std::size_t e = 0; e < we.size(); ++e) out[kVisemeCount + e] = we[e] * (1 - wv * kappa);
         return out;
     }
+
+    // blink starts generated so far, up to blinks_to (blink_starts is sequential from its seed,
+    // so a longer clip's starts begin with a shorter one's)
+    std::vector<double> blinks;
+    double blinks_to = 0;
+
+    // The tongue and lip-tuck tracks interpolate by monotone cubic whatever the mode: final at t
+    // once three phone middles after t have arrived (the linear and dynamics modes finalise the
+    // muscles sooner).
+    double channels_final_until() const {
+        if (finished) return kInf;
+        if (!frames.empty()) return final_until();
+        const auto& ph = timeline.phones;
+        if (ph.size() < 4) return -kInf;
+        const auto& p = ph[ph.size() - 4];
+        return std::min(final_until(), 0.5 * (p.start_s + p.end_s));
+    }
+
+    StreamAnimator::Channels channels(double t) {
+        StreamAnimator::Channels out;
+        std::vector<double> none;
+        if (opt.blinks && t + 1.0 >= blinks_to) {
+            blinks_to = std::max(2 * blinks_to, t + kBlinkChunkS);
+            blinks = blink_starts(blinks_to, opt.blink);
+        }
+        out.face = eyes_at(mood, opt, opt.blinks ? blinks : none, t);
+        if (!frames.empty()) {  // weight frames: the frame's visemes' own tuck and tongue
+            const auto e = entry_weights(t);
+            double tuck = 0;
+            for (int v = 0; v < kVisemeCount; ++v) {
+                const double wv = e[static_cast<std::size_t>(v)];
+                if (wv == 0) continue;
+                tuck += wv * lip_tuck(v);
+                const auto tp = tongue_posture(v);
+                for (std::size_t k = 0; k < tp.size(); ++k) out.tongue[k] += wv * tp[k];
+            }
+            out.face[rig::kLipTuck] = std::clamp(tuck, 0.0, 1.0);
+            for (double& c : out.tongue) c = std::clamp(c, 0.0, 1.0);
+            return out;
+        }
+        // the phones near t: kChannelPhonesBefore keys before the key after t (the monotone-cubic
+        // tangents there and the limiter's reach), kChannelPhonesAfter after it, starting at a phone
+        // whose key no earlier key absorbs (key_visemes merges keys within kKeyMergeS)
+        const auto& ph = timeline.phones;
+        auto mid = [&](std::size_t i) { return 0.5 * (ph[i].start_s + ph[i].end_s); };
+        std::size_t j = static_cast<std::size_t>(
+            std::partition_point(ph.begin(), ph.end(), [&](const speech::TimedPhone& p) { return 0.5 * (p.start_s + p.end_s) <= t; }) -
+            ph.begin());
+        std::size_t i0 = j > kChannelPhonesBefore ? j - kChannelPhonesBefore : 0;
+        while (i0 > 0 && mid(i0) <= mid(i0 - 1) + kKeyMergeS) --i0;
+        std::size_t i1 = std::min(ph.size(), j + kChannelPhonesAfter);
+        while (i1 < ph.size() && mid(i1) <= mid(i1 - 1) + kKeyMergeS) ++i1;
+        speech::PhonemeTimeline part;
+        part.phones.assign(ph.begin() + static_cast<std::ptrdiff_t>(i0), ph.begin() + static_cast<std::ptrdiff_t>(i1));
+        if (open && i1 == ph.size()) part.phones.push_back({open->start_s, std::max(open->start_s, horizon), open->code, open->label});
+        const std::vector<double> at{t};
+        out.face[rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, opt.speech_weight * lip_tuck_track(part, at)[0]);
+        out.tongue = tongue_track(part, at)[0];
+        return out;
+    }
 };
 
 StreamAnimator::StreamAnimator(VisemeLibrary lib, AnimateOptions options)
@@ -598,6 +665,8 @@ double StreamAnimator::final_until() const { return s_->final_until(); }
 double StreamAnimator::horizon() const { return s_->horizon; }
 Activations StreamAnimator::contractions(double t) { return s_->contractions(t); }
 EntryWeights StreamAnimator::entry_weights(double t) { return s_->entry_weights(t); }
+StreamAnimator::Channels StreamAnimator::channels(double t) { return s_->channels(t); }
+double StreamAnimator::channels_final_until() const { return s_->channels_final_until(); }
 
 void StreamAnimator::morph_weights(double t, const MorphTable& table, std::vector<double>& out) {
     table.weights(s_->entry_weights(t), out);

@@ -25,6 +25,8 @@
 #include "library/animate.h"
 #include "library/morph_names.h"
 #include "library/viseme_library.h"
+#include "rig/eyelids.h"
+#include "rig/mouth_parts.h"
 #include "rig/deform.h"
 #include "speech/transcript.h"
 
@@ -77,6 +79,23 @@ public:
     void morph_weights(double t, const MorphTable& table, std::vector<double>& out);
     //! Posed vertices at t. \pre deformer is of the rig the library was made for.
     void pose(double t, const rig::Deformer& deformer, std::vector<glm::dvec3>& out);
+
+    //! The channels that are not muscles at t, what `oris animate` writes beside the contractions
+    //! (rig/eyelids.h, rig/mouth_parts.h): the eyelid and cheek channels of the mood with the
+    //! blinks (options.blinks; eye_track's timing, the same seed the same blinks), the lip tuck
+    //! and the tongue postures of the phones (lip_tuck_track and tongue_track over the phones
+    //! near t, equal to the whole-transcript tracks at t <= channels_final_until() within 1e-9).
+    //! A stream of weight frames has no phones: its tuck and tongue are the frame's viseme weights
+    //! times each viseme's (lip_tuck, tongue_posture), clamped.
+    struct Channels {
+        rig::EyeActivations face{};
+        rig::TongueActivations tongue{};
+    };
+    Channels channels(double t);
+    //! Pulls of channels(t) at t <= this are final: final_until(), and once three phone middles
+    //! after t have arrived (the tongue and tuck tracks are monotone cubic in every mode, so in the
+    //! linear and dynamics modes they can trail the muscles).
+    double channels_final_until() const;
 
     //! What the whole-transcript animator would be given: the phones so far (closed, gaps
     //! filled) and the emotion track.

@@ -187,6 +187,20 @@ std::string StreamSession::frame_line(double t) {
         s += '"' + session_.names.names[i] + "\":" + general(weights_[i], 6);
     }
     s += '}';
+    if (session_.channels) {  // the channels that are not muscles, named as oris export's targets
+        const auto c = animator_.channels(t);
+        s += ",\"channels\":{";
+        auto add = [&s](std::string_view name, double value, bool first) {
+            if (!first) s += ',';
+            s += '"';
+            s += name;
+            s += "\":";
+            s += general(value, 6);
+        };
+        for (std::size_t k = 0; k < c.face.size(); ++k) add(rig::kEyeActuatorNames[k], c.face[k], k == 0);
+        for (std::size_t k = 0; k < c.tongue.size(); ++k) add(rig::kTongueActuatorNames[k], c.tongue[k], false);
+        s += '}';
+    }
     if (session_.contractions) {
         const auto a = animator_.contractions(t);
         s += ",\"contractions\":{";

@@ -11,8 +11,9 @@
 //!   {"t": 0.6, "weights": {"viseme_aa": 0.7, "viseme_PP": 0.2}}   a weight frame of the output
 //!                                              table's names (absent names 0)
 //!   {"t": 3.2, "end": true}                    the end (otherwise the end of the input)
-//! Frames: {"t": 0.0333333333, "weights": {"viseme_sil": 0.12, ...}} (and "contractions" with
-//! the option), at n / fps, each written once final (or, with a look-ahead L, once the events have
+//! Frames: {"t": 0.0333333333, "weights": {"viseme_sil": 0.12, ...}, "channels": {"blink_l": 0,
+//! ..., "lip_tuck": 0, "tongue_tip_up": 0, ...}} (and "contractions" with the option; "channels"
+//! unless turned off), at n / fps, each written once final (or, with a look-ahead L, once the events have
 //! reached t + L), the rest at the end.
 
 #include <functional>
@@ -30,6 +31,9 @@ struct StreamSessionOptions {
     MorphTable names = oculus_morphs();      //!< output weights' names (and input weight frames')
     std::optional<double> look_ahead_s;      //!< emit frame t once events reach t + this
     bool contractions = false;               //!< also write the contractions by actuator name
+    //! write the channels that are not muscles (StreamAnimator::channels): eyelids, cheeks, lip
+    //! tuck and tongue postures, by their morph-target names
+    bool channels = true;
     speech::PhoneSet phone_set = speech::PhoneSet::Arpabet;  //!< phones' set (DECtalk codes always)
 };
 

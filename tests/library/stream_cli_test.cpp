@@ -6,6 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <tuple>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,6 +22,9 @@ using oris::test::Run;
 const std::string kSamples = ORIS_SAMPLES_DIR;
 const std::string kFace = " --rig " + kSamples + "/makehuman/rig.json --library " + kSamples +
                           "/makehuman/starter_library.json";
+
+// Both write six significant digits (values 0..1).
+constexpr double kSixDigits = 2e-6;
 
 fs::path work() {
     static const fs::path p = oris::test::scratch_dir("oris_stream_cli_test");
@@ -62,6 +68,69 @@ TEST(OrisStream, WritesOneLineOfWeightsPerFrame) {
     }
     EXPECT_GT(f[15]["weights"]["viseme_aa"].get<double>(), 0.5);  // t = 0.3, inside AA
     EXPECT_GT(f[31]["weights"]["viseme_O"].get<double>(), 0.5);   // t = 0.62
+}
+
+// Every frame names the channels that are not muscles (eyelids, cheeks, lip tuck, tongue) as the
+// glTF targets and the curves columns name them, with the values `oris animate` writes for the
+// same phones: a blink, the smile's cheeks, /f/'s tuck, /th/'s tongue; --no-channels leaves them
+// out, --no-blinks the blinks.
+TEST(OrisStream, ChannelsAreWrittenAsOrisAnimateWritesThem) {
+    const std::vector<std::tuple<double, double, std::string>> phones = {
+        {0.0, 0.2, "sil"}, {0.2, 0.4, "f"}, {0.4, 0.6, "aa"}, {0.6, 0.8, "th"}, {0.8, 6.0, "sil"}};
+    std::string ev = "{\"t\": 0, \"emotion\": \"happiness\", \"weight\": 1}\n";
+    std::ofstream tsv(work() / "fath.tsv");
+    std::ofstream(work() / "happy.tsv") << "0 happiness 1\n";
+    for (const auto& [a, b, p] : phones) {
+        ev += "{\"t\": " + std::to_string(a) + ", \"phone\": \"" + p + "\", \"end\": " + std::to_string(b) + "}\n";
+        tsv << a << ' ' << b << ' ' << p << '\n';
+    }
+    tsv.close();
+    const auto r = stream(ev);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto f = lines(r.out);
+    const auto curves = work() / "fath.csv";
+    const auto a = oris::test::run_shell(std::string(ORIS_BINARY) + " animate" + kFace + " --transcript " +
+                                             (work() / "fath.tsv").string() + " --emotion-track " +
+                                             (work() / "happy.tsv").string() + " --curves " + curves.string(),
+                                         work());
+    ASSERT_EQ(a.code, 0) << a.err;
+    std::ifstream in(curves);
+    std::string header, row;
+    std::getline(in, header);
+    std::vector<std::string> columns;
+    {
+        std::stringstream hs(header);
+        for (std::string c; std::getline(hs, c, ',');) columns.push_back(c);
+    }
+    const std::vector<std::string> names = {"blink_l", "blink_r", "cheek_raise_l", "cheek_raise_r", "lip_tuck",
+                                            "tongue_tip_up", "tongue_dental", "tongue_back_up", "tongue_low"};
+    std::map<std::string, double> most;
+    std::size_t i = 0;
+    for (; std::getline(in, row); ++i) {
+        ASSERT_LT(i, f.size());
+        std::vector<std::string> cells;
+        std::stringstream rs(row);
+        for (std::string c; std::getline(rs, c, ',');) cells.push_back(c);
+        ASSERT_EQ(f[i]["channels"].size(), names.size());
+        for (const auto& n : names) {
+            const auto at = std::find(columns.begin(), columns.end(), n) - columns.begin();
+            ASSERT_LT(static_cast<std::size_t>(at), cells.size()) << n;
+            const double streamed = f[i]["channels"][n].get<double>();
+            EXPECT_NEAR(streamed, std::stod(cells[static_cast<std::size_t>(at)]), kSixDigits) << n << " frame " << i;
+            most[n] = std::max(most[n], streamed);
+        }
+    }
+    EXPECT_EQ(i, f.size());
+    EXPECT_GT(most["blink_l"], 0.99);
+    EXPECT_GT(most["cheek_raise_r"], 0.5);
+    EXPECT_GT(most["lip_tuck"], 0.99);
+    EXPECT_GT(most["tongue_dental"], 0.99);
+    EXPECT_GT(most["tongue_low"], 0.5);
+    const auto quiet = lines(stream(ev, "--no-blinks").out);
+    for (const auto& q : quiet) EXPECT_LT(q["channels"]["blink_l"].get<double>(), 0.5);
+    const auto none = lines(stream(ev, "--no-channels").out);
+    ASSERT_FALSE(none.empty());
+    EXPECT_FALSE(none[0].contains("channels"));
 }
 
 // Open phones (each until the next), the end event, contractions, DECtalk names.

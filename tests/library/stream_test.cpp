@@ -9,6 +9,7 @@
 #include <random>
 
 #include "library/detail/passes.h"
+#include "library/tongue.h"
 #include "rig/vocab/errors.h"
 #include "support/faces.h"
 
@@ -74,6 +75,7 @@ void expect_equal(const Activations& a, const Activations& b, const std::string&
 
 struct Fed {
     int early = 0;  // frames compared before the stream ended
+    int early_channels = 0;  // of which channels compared before the end
     int total = 0;
 };
 
@@ -83,11 +85,14 @@ Fed feed_in_chunks(const speech::PhonemeTimeline& tl, const EmotionTrack& mood, 
                    unsigned seed, const std::string& name) {
     const auto& lib = makehuman_library();
     const auto batch = animate(tl, lib, mood, o);
+    std::vector<double> times;
+    for (const auto& f : batch) times.push_back(f.time_s);
+    const auto tongue = tongue_track(tl, times);
     StreamAnimator st(lib, o);
     for (const auto& k : mood.keys) st.push_emotion(k.time_s, k.emotion, k.weight);
     std::mt19937 rng(seed);
     Fed fed;
-    std::size_t next = 0;
+    std::size_t next = 0, next_channels = 0;
     const auto pull_final = [&] {
         while (next < batch.size() && batch[next].time_s <= st.final_until()) {
             expect_equal(st.contractions(batch[next].time_s), batch[next].contractions,
@@ -95,6 +100,18 @@ Fed feed_in_chunks(const speech::PhonemeTimeline& tl, const EmotionTrack& mood, 
             ++next;
             ++fed.total;
             if (!st.finished()) ++fed.early;
+        }
+        // the channels that are not muscles: eyelids and blinks, cheeks, lip tuck, tongue
+        while (next_channels < batch.size() && batch[next_channels].time_s <= st.channels_final_until()) {
+            const auto c = st.channels(batch[next_channels].time_s);
+            for (std::size_t k = 0; k < c.face.size(); ++k)
+                ASSERT_NEAR(c.face[k], batch[next_channels].eyes[k], kStreamTol)
+                    << name << " frame " << next_channels << " " << rig::kEyeActuatorNames[k];
+            for (std::size_t k = 0; k < c.tongue.size(); ++k)
+                ASSERT_NEAR(c.tongue[k], tongue[next_channels][k], kStreamTol)
+                    << name << " frame " << next_channels << " " << rig::kTongueActuatorNames[k];
+            ++next_channels;
+            if (!st.finished()) ++fed.early_channels;
         }
     };
     for (std::size_t i = 0; i < tl.phones.size();) {
@@ -109,6 +126,7 @@ Fed feed_in_chunks(const speech::PhonemeTimeline& tl, const EmotionTrack& mood, 
     st.finish();
     pull_final();
     EXPECT_EQ(next, batch.size()) << name;
+    EXPECT_EQ(next_channels, batch.size()) << name;
     return fed;
 }
 
@@ -128,12 +146,56 @@ TEST(StreamAnimator, EqualsTheBatchAnimatorOnEveryBundledTranscriptFedInRandomCh
     EXPECT_GE(transcripts, 10);
 }
 
+// Every channel that is not a muscle moves in a stream as in the batch animator (the equality is
+// in the test above): blinks close the lids, happiness raises the cheeks, /f/ tucks the lower lip,
+// /th/ puts the tongue between the teeth; a stream of weight frames takes them from its visemes.
+TEST(StreamAnimator, ChannelsBlinkSmileTuckAndMoveTheTongue) {
+    const auto& lib = makehuman_library();
+    AnimateOptions o;
+    StreamAnimator st(lib, o);
+    st.push_emotion(0.0, emotion_index("happiness"), 1.0);
+    st.push_phone(0.0, 0.3, code("_"));
+    st.push_phone(0.3, 0.5, code("f"));
+    st.push_phone(0.5, 0.7, code("aa"));
+    st.push_phone(0.7, 0.9, code("th"));
+    st.push_phone(0.9, 12.0, code("_"));
+    st.finish();
+    std::array<double, rig::kEyeActuatorCount> most{};
+    std::array<double, rig::kTongueActuatorCount> tongue{};
+    for (double t = 0; t < 12.0; t += 1.0 / 30) {
+        const auto c = st.channels(t);
+        for (std::size_t k = 0; k < most.size(); ++k) most[k] = std::max(most[k], c.face[k]);
+        for (std::size_t k = 0; k < tongue.size(); ++k) tongue[k] = std::max(tongue[k], c.tongue[k]);
+    }
+    EXPECT_GT(most[rig::kBlinkL], 0.99) << "a blink in 12 s";
+    EXPECT_GT(most[rig::kCheekRaiseL], 0.3);
+    EXPECT_NEAR(st.channels(0.4).face[rig::kLipTuck], 1.0, kStreamTol);
+    EXPECT_NEAR(st.channels(0.8).tongue[rig::kTongueDental], 1.0, kStreamTol);
+    EXPECT_GT(tongue[rig::kTongueLow], 0.5);
+    AnimateOptions no;
+    no.blinks = false;
+    StreamAnimator quiet(lib, no);
+    quiet.push_phone(0.0, 12.0, code("_"));
+    quiet.finish();
+    for (double t = 0; t < 12.0; t += 0.1) EXPECT_EQ(quiet.channels(t).face[rig::kBlinkL], 0.0);
+
+    const auto table = oculus_morphs();
+    StreamAnimator frames(lib, o);
+    std::vector<double> w(table.names.size(), 0.0);
+    w[static_cast<std::size_t>(table.find("viseme_FF"))] = 1.0;
+    frames.push_weights(0.0, table, w);
+    frames.push_weights(1.0, table, w);
+    frames.finish();
+    EXPECT_NEAR(frames.channels(0.5).face[rig::kLipTuck], 1.0, kStreamTol);
+}
+
 // On the 3-s GRID sentence every mode finalises frames while the phones are still arriving.
 TEST(StreamAnimator, FinalisesFramesBeforeTheEnd) {
     const auto tl = read(test::test_data() / "capture" / "swwp2s.align");
     for (const auto& m : kModes) {
         const auto fed = feed_in_chunks(tl, {}, options(m), 7, std::string("swwp2s ") + m.name);
         EXPECT_GT(fed.early, fed.total / 3) << m.name;
+        EXPECT_GT(fed.early_channels, fed.total / 3) << m.name << ": the channels too";
     }
 }
 

@@ -15,6 +15,10 @@ extern "C" {
 
 #define ORIS_ACTUATOR_COUNT 26
 #define ORIS_LIP_DIMENSION_COUNT 10
+/* The channels that are not muscles, in this order: blink_l, blink_r, cheek_raise_l,
+ * cheek_raise_r, lip_tuck (the face's), tongue_tip_up, tongue_dental, tongue_back_up, tongue_low
+ * (the tongue's): the names of the glTF targets and curves columns oris writes for them. */
+#define ORIS_CHANNEL_COUNT 9
 
 typedef enum oris_status {
     ORIS_OK = 0,
@@ -40,6 +44,8 @@ int oris_actuator_index(const char* name);   /* -1 if unknown */
 const char* oris_lip_dimension_name(int i);  /* width, openness, outer_height, ... */
 int oris_viseme_index(const char* dectalk_code); /* 0 .. 55, -1 if unknown */
 int oris_emotion_index(const char* name);    /* sadness fear contempt surprise happiness anger */
+const char* oris_channel_name(int i);        /* NULL outside 0 .. ORIS_CHANNEL_COUNT - 1 */
+int oris_channel_index(const char* name);    /* -1 if unknown */
 
 /* ---- faces ------------------------------------------------------------------------------ */
 /* Loads a rig file (oris rig place) and its mesh (path relative to the rig file). */
@@ -48,6 +54,11 @@ void oris_face_free(oris_face* face);
 size_t oris_face_vertex_count(const oris_face* face);
 /* Posed vertices (contractions clamped to each actuator's range): 3 * vertex_count doubles. */
 oris_status oris_face_pose(const oris_face* face, const double* contractions, double* vertices, size_t capacity);
+/* Posed with the face's channels too: `channels` is ORIS_CHANNEL_COUNT doubles (or NULL: none),
+ * each clamped to its range; the eyelid, cheek and lip-tuck channels move the face (made without
+ * the teeth: the tuck stops at an estimate of them), the tongue's move no face vertex. */
+oris_status oris_face_pose_channels(const oris_face* face, const double* contractions, const double* channels,
+                                    double* vertices, size_t capacity);
 /* Lip dimensions in mm of the face posed by `contractions` (ORIS_LIP_DIMENSION_COUNT doubles). */
 oris_status oris_face_measure(const oris_face* face, const double* contractions, double* lips_mm);
 
@@ -67,6 +78,7 @@ typedef struct oris_stream_options {
     int cubic;         /* interpolation: 1 monotone cubic (default), 0 linear */
     double fps;        /* frame grid of the dynamics and the closure plateau; default 30 */
     double speech_weight; /* w_V, default 1 */
+    int blinks;        /* 1 spontaneous blinks in the channels (default), 0 none */
 } oris_stream_options;
 void oris_stream_options_default(oris_stream_options* options);
 /* `face` may be NULL (clamps [0, 1]); otherwise its clamp ranges bound the contractions. */
@@ -88,6 +100,11 @@ int oris_morph_count(const char* table);                 /* -1 for an unknown ta
 const char* oris_morph_name(const char* table, int i);   /* NULL outside the table */
 oris_status oris_stream_weights(oris_stream* stream, double t, const char* table, double* weights, size_t capacity);
 oris_status oris_stream_pose(oris_stream* stream, const oris_face* face, double t, double* vertices, size_t capacity);
+/* The channels at t (ORIS_CHANNEL_COUNT doubles, oris_channel_name order): the mood's eyelids and
+ * cheeks with the blinks, the phones' lip tuck and tongue postures, as `oris animate` writes them. */
+oris_status oris_stream_channels(oris_stream* stream, double t, double* channels, size_t capacity);
+/* Channel pulls at t <= this are final (the tongue and tuck need three phone middles after t). */
+double oris_stream_channels_final_until(const oris_stream* stream);
 
 #ifdef __cplusplus
 }

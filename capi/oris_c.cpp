@@ -3,25 +3,41 @@
 
 #include "capi/oris.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <new>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "library/morph_names.h"
 #include "library/posture.h"
 #include "library/starter.h"
 #include "library/stream.h"
 #include "rig/deform.h"
+#include "rig/eyelids.h"
 #include "rig/measure.h"
 #include "rig/rig_io.h"
 #include "rig/vocab/errors.h"
 #include "speech/phonemes.h"
 
+static_assert(ORIS_CHANNEL_COUNT == oris::rig::kEyeActuatorCount + oris::rig::kTongueActuatorCount);
+
 struct oris_face {
     oris::rig::RiggedFace face;
     oris::rig::Deformer deformer;
-    explicit oris_face(oris::rig::RiggedFace f) : face(std::move(f)), deformer(face.rig, face.mesh) {}
+    // the face's channels (rig/eyelids.h), or why it has none (an eye or mouth landmark absent)
+    std::optional<oris::rig::Eyelids> channels;
+    std::string no_channels;
+    explicit oris_face(oris::rig::RiggedFace f) : face(std::move(f)), deformer(face.rig, face.mesh) {
+        try {
+            channels = oris::rig::make_eyelids(face.rig, face.mesh.positions);
+        } catch (const oris::InvalidInput& e) {
+            no_channels = e.what();
+        }
+    }
 };
 struct oris_library {
     oris::library::VisemeLibrary lib;
@@ -134,6 +150,23 @@ const char* oris_lip_dimension_name(int i) {
 int oris_viseme_index(const char* code) { return code ? oris::speech::viseme_index(code) : -1; }
 int oris_emotion_index(const char* name) { return name ? oris::library::emotion_index(name) : -1; }
 
+const char* oris_channel_name(int i) {
+    static const auto names = [] {
+        std::array<std::string, ORIS_CHANNEL_COUNT> n;
+        for (int k = 0; k < oris::rig::kEyeActuatorCount; ++k) n[static_cast<std::size_t>(k)] = oris::rig::kEyeActuatorNames[static_cast<std::size_t>(k)];
+        for (int k = 0; k < oris::rig::kTongueActuatorCount; ++k)
+            n[static_cast<std::size_t>(oris::rig::kEyeActuatorCount + k)] = oris::rig::kTongueActuatorNames[static_cast<std::size_t>(k)];
+        return n;
+    }();
+    return i >= 0 && i < ORIS_CHANNEL_COUNT ? names[static_cast<std::size_t>(i)].c_str() : nullptr;
+}
+int oris_channel_index(const char* name) {
+    if (!name) return -1;
+    for (int i = 0; i < ORIS_CHANNEL_COUNT; ++i)
+        if (std::string_view(oris_channel_name(i)) == name) return i;
+    return -1;
+}
+
 oris_status oris_face_load(const char* rig_path, oris_face** out) {
     return guard([&] {
         need(out, "out");
@@ -148,6 +181,26 @@ oris_status oris_face_pose(const oris_face* face, const double* contractions, do
     return guard([&] {
         need(face, "face");
         write_vertices(face->deformer.pose(read_contractions(contractions)), vertices, capacity);
+    });
+}
+
+oris_status oris_face_pose_channels(const oris_face* face, const double* contractions, const double* channels,
+                                    double* vertices, size_t capacity) {
+    return guard([&] {
+        need(face, "face");
+        auto posed = face->deformer.pose(read_contractions(contractions));
+        if (channels) {
+            oris::rig::EyeActivations c{};
+            for (int k = 0; k < ORIS_CHANNEL_COUNT; ++k)
+                if (!std::isfinite(channels[k]))
+                    throw oris::InvalidInput(std::string("channel ") + oris_channel_name(k) + " is not a finite number");
+            for (int k = 0; k < oris::rig::kEyeActuatorCount; ++k) c[static_cast<std::size_t>(k)] = channels[k];
+            if (std::any_of(c.begin(), c.end(), [](double x) { return x != 0; })) {
+                if (!face->channels) throw oris::InvalidInput(face->no_channels);
+                oris::rig::pose_eyelids(*face->channels, c, posed);
+            }
+        }
+        write_vertices(posed, vertices, capacity);
     });
 }
 
@@ -198,6 +251,7 @@ void oris_stream_options_default(oris_stream_options* options) {
     options->cubic = 1;
     options->fps = 30;
     options->speech_weight = 1;
+    options->blinks = 1;
 }
 
 oris_status oris_stream_new(const oris_library* library, const oris_face* face,
@@ -219,6 +273,7 @@ oris_status oris_stream_new(const oris_library* library, const oris_face* face,
         ao.interpolation = o.cubic ? oris::library::Interpolation::MonotoneCubic : oris::library::Interpolation::Linear;
         ao.fps = o.fps;
         ao.speech_weight = o.speech_weight;
+        ao.blinks = o.blinks != 0;
         if (face) ao.limits = oris::library::rig_limits(face->face.rig);
         *out = new oris_stream{oris::library::StreamAnimator(library->lib, ao), {}, {}};
     });
@@ -302,6 +357,21 @@ oris_status oris_stream_pose(oris_stream* stream, const oris_face* face, double 
         stream->animator.pose(t, face->deformer, stream->posed);
         write_vertices(stream->posed, vertices, capacity);
     });
+}
+
+oris_status oris_stream_channels(oris_stream* stream, double t, double* channels, size_t capacity) {
+    return guard([&] {
+        need(stream, "stream");
+        need(channels, "channels");
+        if (capacity < ORIS_CHANNEL_COUNT)
+            throw BadArgument("channels: capacity " + std::to_string(capacity) + " < " + std::to_string(ORIS_CHANNEL_COUNT));
+        const auto c = stream->animator.channels(t);
+        for (std::size_t k = 0; k < c.face.size(); ++k) channels[k] = c.face[k];
+        for (std::size_t k = 0; k < c.tongue.size(); ++k) channels[c.face.size() + k] = c.tongue[k];
+    });
+}
+double oris_stream_channels_final_until(const oris_stream* stream) {
+    return stream ? stream->animator.channels_final_until() : -std::numeric_limits<double>::infinity();
 }
 
 }  // extern "C"

@@ -26,7 +26,8 @@ int main(int argc, char** argv) {
     oris_stream* stream = NULL;
     double rest[ORIS_ACTUATOR_COUNT] = {0}, aa[ORIS_ACTUATOR_COUNT], c[ORIS_ACTUATOR_COUNT];
     double lips_rest[ORIS_LIP_DIMENSION_COUNT], lips_aa[ORIS_LIP_DIMENSION_COUNT];
-    double w[64], small[3];
+    double w[64], small[3], ch[ORIS_CHANNEL_COUNT];
+    int blinks;
     double* posed;
     double* via_face;
     size_t n, i;
@@ -106,6 +107,54 @@ int main(int argc, char** argv) {
 
     CHECK(oris_stream_contractions(NULL, 0.5, c) == ORIS_INVALID_ARGUMENT);
     oris_stream_free(stream);
+
+    /* the channels that are not muscles: names, a stream's blinks, smile, lip tuck and tongue,
+     * and the face posed with them */
+    CHECK(strcmp(oris_channel_name(0), "blink_l") == 0 && oris_channel_name(ORIS_CHANNEL_COUNT) == NULL);
+    CHECK(oris_channel_index("lip_tuck") == 4 && oris_channel_index("tongue_low") == 8 &&
+          oris_channel_index("jaw") == -1 && oris_channel_index(NULL) == -1);
+    for (blinks = 1; blinks >= 0; --blinks) {
+        double most_blink = 0;
+        o.blinks = blinks;
+        CHECK(oris_stream_new(library, face, &o, &stream) == ORIS_OK);
+        CHECK(oris_stream_push_emotion(stream, 0.0, "happiness", 1.0) == ORIS_OK);
+        CHECK(oris_stream_push_phone(stream, 0.0, 0.2, "sil") == ORIS_OK);
+        CHECK(oris_stream_push_phone(stream, 0.2, 0.4, "F") == ORIS_OK);
+        CHECK(oris_stream_push_phone(stream, 0.4, 0.6, "AA1") == ORIS_OK);
+        CHECK(oris_stream_push_phone(stream, 0.6, 0.8, "TH") == ORIS_OK);
+        CHECK(oris_stream_push_phone(stream, 0.8, 6.0, "sil") == ORIS_OK);
+        CHECK(oris_stream_channels_final_until(stream) <= oris_stream_final_until(stream));
+        CHECK(oris_stream_finish(stream, -1) == ORIS_OK);
+        CHECK(isinf(oris_stream_channels_final_until(stream)));
+        for (i = 0; i < 180; ++i) {
+            CHECK(oris_stream_channels(stream, i / 30.0, ch, ORIS_CHANNEL_COUNT) == ORIS_OK);
+            if (ch[0] > most_blink) most_blink = ch[0];
+        }
+        CHECK(blinks ? most_blink > 0.99 : most_blink == 0);
+        CHECK(oris_stream_channels(stream, 0.3, ch, ORIS_CHANNEL_COUNT) == ORIS_OK);
+        CHECK(fabs(ch[oris_channel_index("lip_tuck")] - 1) < SAME_TOL);
+        CHECK(ch[oris_channel_index("cheek_raise_l")] > 0.5);
+        CHECK(oris_stream_channels(stream, 0.7, ch, ORIS_CHANNEL_COUNT) == ORIS_OK);
+        CHECK(fabs(ch[oris_channel_index("tongue_dental")] - 1) < SAME_TOL);
+        CHECK(oris_stream_channels(stream, 0.7, ch, 3) == ORIS_INVALID_ARGUMENT);
+        CHECK(oris_stream_channels(NULL, 0.7, ch, ORIS_CHANNEL_COUNT) == ORIS_INVALID_ARGUMENT);
+        oris_stream_free(stream);
+    }
+    /* no channels (NULL or all 0) is oris_face_pose; the lip tuck moves the lower lip */
+    CHECK(oris_face_pose(face, rest, via_face, 3 * n) == ORIS_OK);
+    CHECK(oris_face_pose_channels(face, rest, NULL, posed, 3 * n) == ORIS_OK);
+    for (i = 0; i < 3 * n; ++i) CHECK(posed[i] == via_face[i]);
+    for (k = 0; k < ORIS_CHANNEL_COUNT; ++k) ch[k] = 0;
+    ch[4] = 1;
+    CHECK(oris_face_pose_channels(face, rest, ch, posed, 3 * n) == ORIS_OK);
+    {
+        double moved = 0;
+        for (i = 0; i < 3 * n; ++i) moved = fmax(moved, fabs(posed[i] - via_face[i]));
+        CHECK(moved > 0.5); /* mm */
+    }
+    ch[0] = NAN;
+    CHECK(oris_face_pose_channels(face, rest, ch, posed, 3 * n) == ORIS_INVALID_INPUT);
+    CHECK(strstr(oris_last_error(), "blink_l") != NULL);
     oris_library_free(library);
     oris_face_free(face);
     free(posed);

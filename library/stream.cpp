@@ -521,9 +521,9 @@ struct StreamAnimator::State {
         speech::PhonemeTimeline part;
         part.phones.assign(ph.begin() + static_cast<std::ptrdiff_t>(i0), ph.begin() + static_cast<std::ptrdiff_t>(i1));
         if (open && i1 == ph.size()) part.phones.push_back({open->start_s, std::max(open->start_s, horizon), open->code, open->label});
-        const std::vector<double> at{t};
-        out.face[rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, opt.speech_weight * lip_tuck_track(part, at)[0]);
-        out.tongue = tongue_track(part, at)[0];
+        const auto c = speech_channel_track(part, {t})[0];
+        out.face[rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, opt.speech_weight * c.lip_tuck);
+        out.tongue = c.tongue;
         return out;
     }
 };

@@ -72,4 +72,22 @@ std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, cons
     return out;
 }
 
+std::vector<SpeechChannels> speech_channel_track(const speech::PhonemeTimeline& timeline,
+                                                 const std::vector<double>& times) {
+    constexpr std::size_t n = rig::kTongueActuatorCount;
+    const auto t = channel_track<n + 1>(timeline, times, [](int code) {
+        std::array<double, n + 1> c{};
+        const auto tp = tongue_posture(code);
+        std::copy(tp.begin(), tp.end(), c.begin());
+        c[n] = lip_tuck(code);
+        return c;
+    });
+    std::vector<SpeechChannels> out(t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        std::copy(t[i].begin(), t[i].begin() + n, out[i].tongue.begin());
+        out[i].lip_tuck = t[i][n];
+    }
+    return out;
+}
+
 }  // namespace oris::library

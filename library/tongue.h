@@ -30,4 +30,12 @@ double lip_tuck(int code);
 //! The lip tuck at each time of `times`, keyed and interpolated as the tongue is.
 std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, const std::vector<double>& times);
 
+//! Both at once (one key and interpolation pass): tongue_track and lip_tuck_track.
+struct SpeechChannels {
+    rig::TongueActivations tongue{};
+    double lip_tuck = 0;
+};
+std::vector<SpeechChannels> speech_channel_track(const speech::PhonemeTimeline& timeline,
+                                                 const std::vector<double>& times);
+
 }  // namespace oris::library

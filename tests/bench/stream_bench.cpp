@@ -1,8 +1,8 @@
 // Live animation speed (issue 14), on the MakeHuman head, one core:
 //   BM_StreamWeights/<mode>: one streamed frame, the Oculus morph weights at t, target < 20 us;
 //   BM_StreamPosed/<mode>:   one streamed frame as posed vertices, target < 50 us;
-//   BM_StreamSession/<mode>[_lookahead_L]: `oris stream`'s work per frame (JSON events parsed,
-//     weights written as a JSON line; 60 fps needs 16.7 ms a frame, so the headroom is 16.7 ms /
+//   BM_StreamSession/<mode>[_lookahead_L|_no_channels]: `oris stream`'s work per frame (JSON
+//     events parsed, weights and (unless _no_channels) the channels written as a JSON line; 60 fps needs 16.7 ms a frame, so the headroom is 16.7 ms /
 //     us_per_frame), with the latency of a live feed (each phone arriving at its end): how far
 //     the events were ahead of each frame when it was written, and with a look-ahead how far the
 //     frames written early were from their final weights.
@@ -77,7 +77,7 @@ void BM_StreamPosed(benchmark::State& state, library::TransitionMode mode) {
 
 // A live feed: each phone arrives when it ends, with its start and end, as from a recogniser
 // reporting each phone once it is over; frames are written when final, or with a look-ahead.
-void BM_StreamSession(benchmark::State& state, library::TransitionMode mode, double look_ahead_s) {
+void BM_StreamSession(benchmark::State& state, library::TransitionMode mode, double look_ahead_s, bool channels = true) {
     const auto& face = test::face("makehuman");
     const auto lib = library::read_library(test::samples() / "makehuman" / "starter_library.json");
     std::vector<std::string> lines;
@@ -96,6 +96,7 @@ void BM_StreamSession(benchmark::State& state, library::TransitionMode mode, dou
         library::StreamSessionOptions so;
         so.phone_set = speech::PhoneSet::Dectalk;
         if (look_ahead_s >= 0) so.look_ahead_s = look_ahead_s;
+        so.channels = channels;
         library::StreamSession session(lib, o, so);
         const library::StreamSession::Emit emit = [&](const std::string& l) { bytes += l.size(); };
         int n = 0;
@@ -124,6 +125,7 @@ BENCHMARK_CAPTURE(BM_StreamPosed, dynamics, oris::library::TransitionMode::Dynam
 BENCHMARK_CAPTURE(BM_StreamSession, interpolate, oris::library::TransitionMode::Interpolate, -1.0)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_StreamSession, coarticulate, oris::library::TransitionMode::Coarticulate, -1.0)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_StreamSession, dynamics, oris::library::TransitionMode::Dynamics, -1.0)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK_CAPTURE(BM_StreamSession, interpolate_no_channels, oris::library::TransitionMode::Interpolate, -1.0, false)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_StreamSession, interpolate_lookahead_0, oris::library::TransitionMode::Interpolate, 0.0)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_StreamSession, interpolate_lookahead_100ms, oris::library::TransitionMode::Interpolate, 0.1)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK_CAPTURE(BM_StreamSession, coarticulate_lookahead_200ms, oris::library::TransitionMode::Coarticulate, 0.2)->Unit(benchmark::kMillisecond)->Iterations(2);

@@ -84,7 +84,7 @@ TEST(ExportCliTest, EveryExportPassesTheValidator) {
                     EXPECT_GT(made, 0);
                 }
                 const int expected = (set == "dectalk" ? 62 : set == "oculus" ? 15 : set == "all" ? 77 : 0) +
-                                     made + (muscles ? 26 + 4 + 4 : 0);  // muscles, eye channels, tongue
+                                     made + (muscles ? 26 + 5 + 4 : 0);  // muscles, eye and cheek channels and the lip tuck, tongue
                 EXPECT_EQ(j["targets"], expected);
                 files.push_back(out);
             }
@@ -143,7 +143,7 @@ TEST(ExportCliTest, AnimationHasOneKeyPerFrameAndItsAudioBeside) {
     const auto& anim = model.animations[0];
     ASSERT_EQ(anim.channels.size(), 2u);  // weights, jaw rotation
     const auto names = oris::test::target_names(model);
-    EXPECT_EQ(names.size(), 62u + 26u + 4u + 4u);  // named, muscles, eye and cheek channels, tongue
+    EXPECT_EQ(names.size(), 62u + 26u + 5u + 4u);  // named, muscles, eye, cheek and lip-tuck channels, tongue
     const std::size_t tip_up = static_cast<std::size_t>(
         std::find(names.begin(), names.end(), "tongue_tip_up") - names.begin());
     ASSERT_LT(tip_up, names.size());

@@ -152,8 +152,10 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const 
             if (region(v) == 2 || p.z < front) continue;  // never the mouth interior or the back
             const auto u = upper.at(p.x), l = lower.at(p.x);
             // Upper lid: from the margin (weight 1) to the crease (0), brought down onto the
-            // lower lid at the same x; the corners, where the lines meet, do not move.
-            if (u && l && region(v) == 0) {
+            // lower lid at the same x; the corners, where the lines meet, do not move. The lid's
+            // inner rim at the margin (labelled eye, as on MakeHuman, whose lid turns in under the
+            // landmarks) moves with it: left behind it cut a notch into the raised lid.
+            if (u && l && (region(v) == 0 || region(v) == 3)) {
                 const double h = p.y - u->y;
                 if (h >= -tolerance && h < upper_height) {
                     const double w = 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));

@@ -56,6 +56,38 @@ TEST(Eyelids, ABlinkClosesTheUpperLidOntoTheLowerLid) {
     }
 }
 
+//! A raised lid (blink < 0, AU 5) takes its inner rim along: every vertex within 0.015 s of an
+//! upper-lid landmark 37, 38, 43, 44 (MakeHuman labels its lid's inner rim there as eye) rises
+//! with the landmark, within kRimLagFraction of the landmark's rise. Left behind, the rim cut a
+//! notch into the raised lid over the top of the iris.
+TEST(Eyelids, ARaisedLidTakesItsInnerRimAlong) {
+    constexpr double kRimLagFraction = 0.1;
+    for (const auto& name : test::rig_face_names()) {
+        const auto& f = test::face(name);
+        const auto& rig = f.rig();
+        const auto lids = rig::make_eyelids(rig, f.mesh().positions);
+        const auto& rest = f.mesh().positions;
+        auto raised = rest;
+        rig::pose_eyelids(lids, {rig::kBlinkRange[0], rig::kBlinkRange[0], 0.0, 0.0, 0.0}, raised);
+        auto rise = [&](std::size_t v) { return glm::dot(raised[v] - rest[v], rig.frame.y); };
+        int rim = 0;
+        for (int point : {37, 38, 43, 44}) {
+            const auto lm = static_cast<std::size_t>(rig.landmarks[point]);
+            const double want = rise(lm);
+            EXPECT_GT(want, 0.5) << name << " " << point << " rises";
+            for (std::size_t v = 0; v < rest.size(); ++v) {
+                if (glm::length(rest[v] - rest[lm]) > 0.015 * rig.face_scale_mm) continue;
+                rim += rig.labels.region[v] == 3;
+                EXPECT_NEAR(rise(v), want, kRimLagFraction * want)
+                    << name << " vertex " << v << " (region " << int(rig.labels.region[v]) << ") by landmark " << point;
+            }
+        }
+        if (name == "makehuman") {
+            EXPECT_GT(rim, 0) << "MakeHuman has eye-labelled rim vertices there";
+        }
+    }
+}
+
 //! The cheek raiser lifts the cheek and the lower lid, not the upper lid; contractions clamp.
 TEST(Eyelids, TheCheekRaiserLiftsTheCheekAndLowerLid) {
     const auto& f = test::face("ict");

@@ -28,6 +28,11 @@ constexpr double kIncisorHalfWidthFraction = 0.04;
 // The iris seen through the cornea: a cap of this half-angle about the gaze, seen from the
 // eyeball's centre (an adult iris is ~11.8 mm across on a ~24 mm eyeball: asin(5.9 / 12)).
 constexpr double kIrisHalfAngleDeg = 29.5;
+// Soft tissue over the gums: a gum vertex lies at least this many face scales behind the skin
+// straight in front of it (~4.5 mm; the ICT head's own is deeper, MakeHuman's lower gum, the
+// asset registered to its shallower lower face, lay ~2 mm under the labiomental skin and showed
+// through it when the mentalis slid the skin up in sadness).
+constexpr double kGumDepthFraction = 0.05;
 
 // Tongue postures, in face scales (s ~ 90 mm): the alveolar ridge stands about 10 mm above and
 // 8 mm behind the upper incisor edge; the back of the tongue rises ~8 mm to the palate for
@@ -193,6 +198,22 @@ std::filesystem::path bundled_parts_asset(const std::filesystem::path& samples) 
     return samples / "mouth_parts" / "ict_mouth_parts.obj";
 }
 
+double ray_triangle(const glm::dvec3& o, const glm::dvec3& dir, const glm::dvec3& a, const glm::dvec3& b,
+                    const glm::dvec3& c) {
+    // Moeller-Trumbore
+    const glm::dvec3 e1 = b - a, e2 = c - a, h = glm::cross(dir, e2);
+    const double det = glm::dot(e1, h);
+    if (std::abs(det) < 1e-15) return -1;
+    const glm::dvec3 q = o - a;
+    const double u = glm::dot(q, h) / det;
+    if (u < 0 || u > 1) return -1;
+    const glm::dvec3 r = glm::cross(q, e1);
+    const double v = glm::dot(dir, r) / det;
+    if (v < 0 || u + v > 1) return -1;
+    const double t = glm::dot(e2, r) / det;
+    return t > 0 ? t : -1;
+}
+
 double signed_distance_to_parts(const MouthParts& parts,
                                 const std::vector<glm::dvec3>& posed,
                                 PartKind kind,
@@ -207,17 +228,7 @@ double signed_distance_to_parts(const MouthParts& parts,
         const glm::dvec3 &a = posed[static_cast<std::size_t>(t[0])], &b = posed[static_cast<std::size_t>(t[1])],
                          &c = posed[static_cast<std::size_t>(t[2])];
         best = std::min(best, glm::length(p - closest_on_triangle(p, a, b, c).point));
-        // Moeller-Trumbore
-        const glm::dvec3 e1 = b - a, e2 = c - a, h = glm::cross(dir, e2);
-        const double det = glm::dot(e1, h);
-        if (std::abs(det) < 1e-15) continue;
-        const glm::dvec3 q = p - a;
-        const double u = glm::dot(q, h) / det;
-        if (u < 0 || u > 1) continue;
-        const glm::dvec3 r = glm::cross(q, e1);
-        const double v = glm::dot(dir, r) / det;
-        if (v < 0 || u + v > 1) continue;
-        if (glm::dot(e2, r) / det > 0) ++crossings;
+        if (ray_triangle(p, dir, a, b, c) > 0) ++crossings;
     }
     return crossings % 2 == 1 ? -best : best;
 }
@@ -354,6 +365,43 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
         offset -= step;
     }
     parts.setback_mm = -offset;
+
+    // The gums under the skin, set back where the skin in front of them is thinner than
+    // kGumDepthFraction: for each gum vertex the nearest lip or skin triangle straight ahead
+    // (fr.z); when it is skin, not lip (the lips rest on the gums and teeth), and nearer than the
+    // depth, the vertex goes back to that depth. Gums the skin covers deeply, those behind the
+    // lips and those seen through the open mouth stay where the asset puts them.
+    {
+        const double depth = kGumDepthFraction * s;
+        const double radius = kCheckRadiusFraction * s;
+        struct Tri {
+            glm::dvec3 a, b, c;
+            bool skin;
+        };
+        std::vector<Tri> tris;
+        for (const auto& t : triangulate(rest)) {
+            bool near = false, any_lip = false, all_face = true;
+            for (const int v : t) {
+                const auto r = rig.labels.region[static_cast<std::size_t>(v)];
+                all_face = all_face && (r == 0 || r == 1);
+                any_lip = any_lip || r == 1;
+                near = near || glm::length(rest.positions[static_cast<std::size_t>(v)] - rig.orbicularis.centre) < radius;
+            }
+            if (!near || !all_face) continue;
+            tris.push_back({rest.positions[static_cast<std::size_t>(t[0])], rest.positions[static_cast<std::size_t>(t[1])],
+                            rest.positions[static_cast<std::size_t>(t[2])], !any_lip});
+        }
+        for (std::size_t i = 0; i < parts.rest.size(); ++i) {
+            if (parts.kind[i] != PartKind::UpperGum && parts.kind[i] != PartKind::LowerMouth) continue;
+            const glm::dvec3 o = parts.rest[i];
+            double nearest = std::numeric_limits<double>::infinity();
+            bool skin = false;
+            for (const auto& t : tris)
+                if (const double along = ray_triangle(o, fr.z, t.a, t.b, t.c); along > 0 && along < nearest)
+                    nearest = along, skin = t.skin;
+            if (skin && nearest < depth) parts.rest[i] -= (depth - nearest) * fr.z;
+        }
+    }
     parts.upper_incisor_edge = incisor_edge(parts.rest, parts.kind, PartKind::UpperTeeth, fr, T(62), half_width);
     parts.lower_incisor_edge = incisor_edge(parts.rest, parts.kind, PartKind::LowerTeeth, fr, T(62), half_width);
 

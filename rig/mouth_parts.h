@@ -90,6 +90,11 @@ std::vector<glm::dvec3> pose_mouth_parts(const MouthParts& parts,
                                          const Activations& a,
                                          const TongueActivations& tongue);
 
+//! Where the ray from `o` along `dir` meets triangle (a, b, c): its distance in units of |dir|,
+//! or -1 when it misses (or meets it at or behind `o`).
+double ray_triangle(const glm::dvec3& o, const glm::dvec3& dir, const glm::dvec3& a, const glm::dvec3& b,
+                    const glm::dvec3& c);
+
 //! The signed distance (mm) from `p` to the closed surface of the parts of `kind` posed at
 //! `posed`: negative inside. The nearest triangle's distance, signed by ray-crossing parity.
 double signed_distance_to_parts(const MouthParts& parts,

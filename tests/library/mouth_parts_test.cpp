@@ -149,6 +149,75 @@ TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
     }
 }
 
+// No gum shows through the skin: in every starter emotion at full weight, on silence and on an
+// open vowel, every gum vertex (upper gum, lower gum and mouth floor) that the lips do not frame
+// (seen from the front, outside the outer lip contour P48-P59, so neither behind the lips nor in
+// the mouth opening) has the face's skin in front of it (a ray straight ahead meets it). Found in
+// session 7: MakeHuman's sadness (triangularis with the mentalis sliding the skin ~3 mm up) left
+// eight lower-gum vertices 4-5 mm under the lower lip uncovered, seen as red patches on its
+// emotion sheet; the gums now lie kGumDepthFraction behind the skin (rig/mouth_parts.cpp).
+constexpr double kFrameMarginMm = 2.0;
+TEST(MouthParts, NoGumShowsThroughTheSkinInAnyStarterEmotion) {
+    for (const auto& name : test::rig_face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        const auto& rig = p.face->rig();
+        const auto tris = rig::triangulate(p.face->mesh());
+        for (int e = -1; e < kEmotionCount; ++e) {
+            const EmotionTrack mood = e < 0 ? EmotionTrack{} : EmotionTrack{{EmotionKey{0.0, e, 1.0}}};
+            for (const int v : {code("_"), code("aa")}) {
+                const Activations a = posture(p.starter, rig, v, mood, 1.0);
+                const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, tongue_posture(v));
+                auto face = p.face->deformer->pose(a);
+                rig::pose_eyelids(p.channels, posture_channels(v, mood, 1.0), face);
+                // the outer lip contour seen from the front, in the frame's (x, y)
+                std::vector<glm::dvec2> opening;
+                for (int l = 48; l < 60; ++l) {
+                    const glm::dvec3& q = face[static_cast<std::size_t>(rig.landmarks[l])];
+                    opening.emplace_back(glm::dot(q, rig.frame.x), glm::dot(q, rig.frame.y));
+                }
+                const auto framed = [&](const glm::dvec3& q3) {  // even-odd rule
+                    const glm::dvec2 q(glm::dot(q3, rig.frame.x), glm::dot(q3, rig.frame.y));
+                    bool in = false;
+                    for (std::size_t i = 0, j = opening.size() - 1; i < opening.size(); j = i++)
+                        if ((opening[i].y > q.y) != (opening[j].y > q.y) &&
+                            q.x < opening[j].x + (q.y - opening[j].y) * (opening[i].x - opening[j].x) / (opening[i].y - opening[j].y))
+                            in = !in;
+                    // within kFrameMarginMm of the contour counts as framed: the twelve landmarks'
+                    // polygon cuts inside the lips' curve between them
+                    for (std::size_t i = 0, j = opening.size() - 1; i < opening.size() && !in; j = i++) {
+                        const glm::dvec2 edge = opening[i] - opening[j];
+                        const double u = std::clamp(glm::dot(q - opening[j], edge) / glm::dot(edge, edge), 0.0, 1.0);
+                        in = glm::length(q - (opening[j] + u * edge)) < kFrameMarginMm;
+                    }
+                    return in;
+                };
+                // the face's triangles near the mouth
+                std::vector<std::array<int, 3>> near;
+                for (const auto& t : tris)
+                    if (glm::length(face[static_cast<std::size_t>(t[0])] - rig.orbicularis.centre) < rig.face_scale_mm)
+                        near.push_back(t);
+                int uncovered = 0, example = -1;
+                for (std::size_t k = 0; k < parts.size(); ++k) {
+                    const auto kind = p.parts.kind[k];
+                    if (kind != rig::PartKind::UpperGum && kind != rig::PartKind::LowerMouth) continue;
+                    if (framed(parts[k])) continue;  // behind the lips or in the mouth opening
+                    const bool covered = std::any_of(near.begin(), near.end(), [&](const std::array<int, 3>& t) {
+                        return rig::ray_triangle(parts[k], rig.frame.z, face[static_cast<std::size_t>(t[0])],
+                                                 face[static_cast<std::size_t>(t[1])], face[static_cast<std::size_t>(t[2])]) > 0;
+                    });
+                    if (!covered && uncovered++ == 0) example = static_cast<int>(k);
+                }
+                EXPECT_EQ(uncovered, 0) << (e < 0 ? std::string("no emotion") : std::string(kEmotionNames[static_cast<std::size_t>(e)]))
+                                        << " on " << kVisemeCodes[static_cast<std::size_t>(v)] << ": part vertices uncovered, e.g. "
+                                        << example << " ("
+                                        << (example < 0 ? "" : rig::kPartKindNames[static_cast<std::size_t>(p.parts.kind[static_cast<std::size_t>(example)])])
+                                        << ")";
+            }
+        }
+    }
+}
+
 TEST(MouthParts, ThPutsTheTongueTipBetweenTheIncisors) {
     for (const auto& name : test::rig_face_names()) {
         for (const char* c : {"th", "dh"}) {

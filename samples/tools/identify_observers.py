@@ -181,21 +181,16 @@ def main(path):
     subsets = [list(c) for n in range(1, len(pool) + 1) for c in itertools.combinations(pool, n)]
     best_on_all = max(subsets, key=lambda cols: (real_loco(samples, lambda t: Observer(t, cols, "centroid")), -len(cols)))
     best_loco = real_loco(samples, lambda t: Observer(t, best_on_all, "centroid"))
-    hits = {}
-    for clip in sorted({s["clip"] for s in samples}):
-        train = [s for s in samples if s["clip"] != clip]
+
+    def chosen_on(train):  # the feature choice made on the training clips alone
         cols = max(subsets, key=lambda c: (real_loco(train, lambda t: Observer(t, c, "centroid")), -len(c)))
-        obs = Observer(train, cols, "centroid")
-        have = {s["class"] for s in train}
-        for s in samples:
-            if s["clip"] == clip and s["class"] in have:
-                h = hits.setdefault(s["class"], [0, 0])
-                h[1] += 1
-                h[0] += obs.answer(s["x"]) == s["class"]
+        return Observer(train, cols, "centroid")
+
+    nested = real_loco(samples, chosen_on)
     names = ", ".join(COLUMNS[c] for c in best_on_all)
     print("%-58s %9.0f%% %8.0f%%" % ("best features on real LOCO: " + names, 100 * best_loco,
                                      100 * stimuli_rate(summary, samples, Observer(samples, best_on_all, "centroid"), with_cavity)))
-    print("%-58s %9.0f%%" % ("  the same choice, nested (its honest figure)", 100 * class_mean(hits)))
+    print("%-58s %9.0f%%" % ("  the same choice, nested (its honest figure)", 100 * nested))
 
 
 # Rates are fractions of 16 stimuli and of 77 real key postures: equal up to rounding.

@@ -328,10 +328,14 @@ void check_ply(const std::filesystem::path& file, const std::string& name) {
     }
 }
 
-// The first line of an OFF file, its header, and whether the body after it is binary.
+// What check_off learned of an OFF file: its header's vertex kinds, whether the body is binary,
+// and, for a text file OpenMesh would misread as it stands (comments, blank lines, '\r', an
+// indented header), the text it should read instead: every line without its comment and the
+// blanks around it, blank lines left out.
 struct OffHeader {
     bool texcoords = false, colours = false, normals = false, binary = false;
-    bool needs_clean_copy = false;  // a text body with comments, blank lines or '\r' (read_plain_mesh)
+    bool needs_clean_copy = false;
+    std::string clean_text;  // when needs_clean_copy
 };
 
 // An OFF file checked before OpenMesh sees it. OpenMesh reads the first line as the header and
@@ -417,10 +421,10 @@ OffHeader check_off(const std::filesystem::path& file, const std::string& name) 
         vertices = static_cast<std::uint32_t>(v);
         faces = static_cast<std::uint32_t>(f);
     };
-    const auto corners_of = [&](int line, std::string_view where, double corners) {
+    const auto corners_of = [&](int line, std::uint32_t face, double corners) {
         if (corners < 3 || corners > kMaxOffCorners || corners > vertices)
-            throw InvalidInput(name + (line ? ":" + std::to_string(line) : std::string()) + ": OFF " +
-                               std::string(where) + ": a face of " + std::to_string(static_cast<long long>(corners)) +
+            throw InvalidInput(name + (line ? ":" + std::to_string(line) : std::string()) + ": OFF face " +
+                               std::to_string(face) + ": a face of " + std::to_string(static_cast<long long>(corners)) +
                                " corners (expected 3 to " + std::to_string(std::min(kMaxOffCorners, vertices)) + ")");
     };
 
@@ -460,20 +464,23 @@ OffHeader check_off(const std::filesystem::path& file, const std::string& name) 
         }
         pos = first_vertex + record * vertices;
         for (std::uint32_t i = 0; i < faces; ++i) {
-            const std::string where = "face " + std::to_string(i);
             const std::uint32_t corners = u32("the faces");
-            corners_of(0, where, corners);
+            corners_of(0, i, corners);
             for (std::uint32_t k = 0; k < corners; ++k)
                 if (u32("the faces") >= vertices)
-                    throw InvalidInput(name + ": binary OFF: " + where + " names a vertex past the " +
+                    throw InvalidInput(name + ": binary OFF: face " + std::to_string(i) + " names a vertex past the " +
                                        std::to_string(vertices) + " declared");
         }
         return h;
     }
 
-    // the text body, value by value across lines as OpenMesh's stream extraction reads it
+    // the text body, value by value across lines as OpenMesh's stream extraction reads it; an
+    // item is named only in an error: `kind` ("vertex", "face", or "the counts" with index -1)
     std::size_t li = 1, ci = 0;  // the line (in `lines`) and character the next value starts at
-    const auto next = [&](const char* what, int& line) -> std::string_view {
+    const auto item = [](const char* kind, long long index) {
+        return index < 0 ? std::string(kind) : std::string(kind) + " " + std::to_string(index);
+    };
+    const auto next = [&](const char* kind, long long index, int& line) -> std::string_view {
         while (li < lines.size()) {
             const auto s = lines[li].first;
             ci = std::min(s.find_first_not_of(" \t\r\f\v", ci), s.size());
@@ -487,15 +494,15 @@ OffHeader check_off(const std::filesystem::path& file, const std::string& name) 
             ++li;
             ci = 0;
         }
-        throw InvalidInput(name + ": OFF is cut short: the file ends in " + std::string(what));
+        throw InvalidInput(name + ": OFF is cut short: the file ends in " + item(kind, index));
     };
     const auto rest_of_line = [&] { ++li, ci = 0; };
-    const auto whole = [&](const char* what, int& line) {
-        const auto t = next(what, line);
+    const auto whole = [&](const char* kind, long long index, int& line) {
+        const auto t = next(kind, index, line);
         double v = 0;
         for (const char c : t) {
             if (c < '0' || c > '9' || v > 1e12)
-                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + ": '" +
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + item(kind, index) + ": '" +
                                    std::string(t.substr(0, 40)) + "' is not a whole number");
             v = v * 10 + (c - '0');
         }
@@ -510,71 +517,70 @@ OffHeader check_off(const std::filesystem::path& file, const std::string& name) 
         };
         double v = 0, f = 0;
         try {
-            v = whole("the counts", line);
-            f = whole("the counts", line);
-            (void)whole("the counts", line);
+            v = whole("the counts", -1, line);
+            f = whole("the counts", -1, line);
+            (void)whole("the counts", -1, line);
         } catch (const InvalidInput& e) {
             counts_error(e);
         }
         check_counts(v, f);
     }
+    constexpr std::size_t kMaxNumberChars = 64;
     for (std::uint32_t i = 0; i < vertices; ++i) {
-        const std::string what = "vertex " + std::to_string(i);
         for (int k = 0; k < (h.normals ? 6 : 3); ++k) {
-            const auto t = next(what.c_str(), line);
-            const std::string s(t.substr(0, 64));
+            const auto t = next("vertex", i, line);
+            char digits[kMaxNumberChars + 1] = {};  // strtod wants it terminated
+            t.copy(digits, kMaxNumberChars);
             char* stop = nullptr;
-            const double x = std::strtod(s.c_str(), &stop);
-            if (t.size() > 64 || *stop != '\0' || !std::isfinite(x))
-                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + ": '" +
+            const double x = std::strtod(digits, &stop);
+            if (t.size() > kMaxNumberChars || *stop != '\0' || !std::isfinite(x))
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + item("vertex", i) + ": '" +
                                    std::string(t.substr(0, 40)) + "' is not a finite number");
         }
         rest_of_line();  // colours, texture coordinates
     }
     for (std::uint32_t i = 0; i < faces; ++i) {
-        const std::string what = "face " + std::to_string(i);
-        const double corners = whole(what.c_str(), line);
-        corners_of(line, what, corners);
+        const double corners = whole("face", i, line);
+        corners_of(line, i, corners);
         for (double k = 0; k < corners; ++k)
-            if (whole(what.c_str(), line) >= vertices)
-                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what + " names a vertex past the " +
-                                   std::to_string(vertices) + " declared (vertices are numbered from 0)");
+            if (whole("face", i, line) >= vertices)
+                throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + item("face", i) +
+                                   " names a vertex past the " + std::to_string(vertices) +
+                                   " declared (vertices are numbered from 0)");
         if (h.colours) {
             rest_of_line();
         } else if (li < lines.size() &&
                    lines[li].first.find_first_not_of(" \t\r\f\v", ci) != std::string_view::npos) {
             // OpenMesh would take a face colour for the next face's corner count
-            throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + what +
+            throw InvalidInput(name + ":" + std::to_string(line) + ": OFF " + item("face", i) +
                                ": values after its corners (face colours need the header COFF)");
         }
     }
+    if (h.needs_clean_copy)
+        for (const auto& [l, n] : lines) {
+            const std::size_t from = l.find_first_not_of(" \t\r\f\v"), to = l.find_last_not_of(" \t\r\f\v");
+            h.clean_text.append(l.substr(from, to + 1 - from)).push_back('\n');
+        }
     return h;
 }
 
-// The vertex and face counts a PLY or binary STL header declares, checked against the limits
-// before OpenMesh reserves room for them (a header may declare billions).
-void check_declared_counts(const std::filesystem::path& file, const std::string& name, const std::string& ext) {
+// The triangle count a binary STL header declares, checked against the limits before OpenMesh
+// reserves room for them (a header may declare billions) and against the file's size. An ASCII
+// STL is bounded by its size.
+void check_binary_stl(const std::filesystem::path& file, const std::string& name) {
     std::ifstream in(file, std::ios::binary);
-    if (!in) return;  // OpenMesh reports it
-    auto check = [&](double vertices, double faces) {
-        check_limit(Limit::MeshVertices, vertices, name);
-        check_limit(Limit::MeshFaces, faces, name);
-    };
-    if (ext == ".ply") {
-        check_ply(file, name);
-    } else if (ext == ".stl") {
-        char header[84] = {};
-        if (!in.read(header, sizeof header)) return;
-        if (std::string_view(header, 5) == "solid") return;  // ASCII: bounded by the file's size
-        std::uint32_t triangles = 0;
-        std::memcpy(&triangles, header + 80, sizeof triangles);
-        check(3.0 * triangles, triangles);
-        std::error_code ec;
-        const auto size = std::filesystem::file_size(file, ec);
-        if (!ec && size < 84 + 50ull * triangles)
-            throw IoError(name + ": binary STL declares " + std::to_string(triangles) + " triangles but holds " +
-                          std::to_string((size - 84) / 50));
-    }
+    char header[84] = {};
+    if (!in || !in.read(header, sizeof header)) return;  // OpenMesh reports it
+    if (std::string_view(header, 5) == "solid") return;
+    std::uint32_t triangles = 0;
+    std::memcpy(&triangles, header + 80, sizeof triangles);
+    check_limit(Limit::MeshVertices, 3.0 * triangles, name);
+    check_limit(Limit::MeshFaces, triangles, name);
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(file, ec);
+    if (!ec && size < 84 + 50ull * triangles)
+        throw IoError(name + ": binary STL declares " + std::to_string(triangles) + " triangles but holds " +
+                      std::to_string((size - 84) / 50));
 }
 
 }  // namespace
@@ -597,26 +603,23 @@ Mesh read_plain_mesh(const std::filesystem::path& file, const std::string& name,
         throw IoError(name + ": unsupported mesh format '" + ext +
                       "' (expected .obj, .ply, .off or .stl, optionally gzip-compressed as .obj.gz ...)");
     if (ext == ".obj") check_obj_syntax(file, name);
-    else if (ext != ".off") check_declared_counts(file, name, ext);
-    if (ext == ".off" && check_off(file, name).needs_clean_copy) {
-        // a text OFF file with '#' comments or blank lines is read from a copy without them
+    if (ext == ".ply") check_ply(file, name);
+    if (ext == ".stl") check_binary_stl(file, name);
+    if (ext == ".off") {
+        // a text OFF file with '#' comments or blank lines is read from check_off's clean copy
         // (OpenMesh takes a comment for data and the first line, blank or not, for the header)
-        static std::atomic<unsigned> stripped{0};
-        TemporaryFile tmp(std::filesystem::temp_directory_path() / ("oris-off-" + std::to_string(::getpid()) + "-" +
-                                                                    std::to_string(stripped++) + ".tmp"),
-                          ".off");
-        {
-            std::ifstream in(file, std::ios::binary);
-            std::ofstream out(tmp.path(), std::ios::binary);
-            for (std::string line; std::getline(in, line);) {
-                line.erase(std::min(line.find('#'), line.size()));
-                line.erase(0, std::min(line.find_first_not_of(" \t\r\f\v"), line.size()));
-                line.erase(std::min(line.find_last_not_of(" \t\r\f\v") + 1, line.size()));
-                if (!line.empty()) out << line << '\n';
+        if (auto off = check_off(file, name); off.needs_clean_copy) {
+            static std::atomic<unsigned> stripped{0};
+            TemporaryFile tmp(std::filesystem::temp_directory_path() / ("oris-off-" + std::to_string(::getpid()) +
+                                                                        "-" + std::to_string(stripped++) + ".tmp"),
+                              ".off");
+            {
+                std::ofstream out(tmp.path(), std::ios::binary);
+                out << off.clean_text;
+                if (!out.flush()) throw IoError(tmp.path().string() + ": cannot write a temporary file");
             }
-            if (!out.flush()) throw IoError(tmp.path().string() + ": cannot write a temporary file");
+            return read_plain_mesh(tmp.path(), name, ext, unit);
         }
-        return read_plain_mesh(tmp.path(), name, ext, unit);
     }
 
     OMesh om;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "rig/eyelids.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/landmarks68.h"
 #include "rig/vocab/math.h"
@@ -108,10 +109,12 @@ Deformer::Deformer(const Rig& rig, const Mesh& rest) : rig_(&rig), rest_(rest.po
     add(kOrbicularisOrisId, [&](std::size_t v) {
         return rig.labels.excluded[v] ? glm::dvec3(0.0) : sphincter_displacement(rig.orbicularis, rig.frame, rest_[v]);
     });
+    // The linear muscles leave the upper lid margin to the lid's own channel (docs/model.md 6.7).
+    const std::vector<double> hold = upper_lid_hold(rig, rest_);
     for (int id = kFirstLinearId; id < kActuatorCount; ++id) {
         const auto& m = rig.linear[static_cast<std::size_t>(id - kFirstLinearId)];
         add(id, [&](std::size_t v) {
-            return linear_muscle_displacement(m, rest_[v], rig.labels.lower[v], !rig.labels.excluded[v], rig.frame);
+            return hold[v] * linear_muscle_displacement(m, rest_[v], rig.labels.lower[v], !rig.labels.excluded[v], rig.frame);
         });
     }
     jaw_axis_ = glm::normalize(rig.jaw.axis);

@@ -17,6 +17,9 @@ constexpr double kMarginToleranceFraction = 0.015;
 // toward the corners), a little in front of it: the lid lines are chords of the curved margins,
 // and a lid stopping on them would leave a slit.
 constexpr double kOverlapFraction = 0.012, kOverlapForwardFraction = 0.004;
+// The muscles' hold on the upper lid margin is full wherever the eye is open at least this share of
+// its widest opening, and fades to none toward the corners.
+constexpr double kHoldFullOpening = 0.5;
 // Nothing farther behind the eye corners than this many face scales moves (the back of the head).
 constexpr double kDepthFraction = 0.15;
 
@@ -93,7 +96,52 @@ Line make_line(std::vector<glm::dvec3> pts) {
     return {std::move(pts), monotone_slopes(x, y), monotone_slopes(x, z)};
 }
 
+// The eye's widest opening: the largest height of the upper lid line over the lower one at the
+// upper line's points.
+double widest_opening(const Line& upper, const Line& lower) {
+    double widest = 0;
+    for (const auto& q : upper.p)
+        if (const auto lq = lower.at(q.x)) widest = std::max(widest, q.y - lq->y);
+    return widest;
+}
+
 }  // namespace
+
+std::vector<double> upper_lid_hold(const Rig& rig, const std::vector<glm::dvec3>& rest) {
+    std::vector<double> hold(rest.size(), 1.0);
+    for (int i = 36; i <= 47; ++i) {
+        const int v = rig.landmarks[i];
+        if (v < 0 || static_cast<std::size_t>(v) >= rest.size()) return hold;  // no eyes: nothing held
+    }
+    const Frame& f = rig.frame;
+    const double s = rig.face_scale_mm;
+    auto to_frame = [&](const glm::dvec3& p) {
+        const glm::dvec3 d = p - f.origin;
+        return glm::dvec3(glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z));
+    };
+    auto point = [&](int i) { return to_frame(rest[static_cast<std::size_t>(rig.landmarks[i])]); };
+    auto region = [&](std::size_t v) { return v < rig.labels.region.size() ? rig.labels.region[v] : 0; };
+    const double upper_height = kUpperLidHeightFraction * s, tolerance = kMarginToleranceFraction * s;
+    for (const Eye& e : kEyes) {
+        const glm::dvec3 outer = point(e.outer), inner = point(e.inner);
+        const Line upper = make_line({outer, point(e.upper_outer), point(e.upper_inner), inner});
+        const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
+        const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
+        const double widest = widest_opening(upper, lower);
+        for (std::size_t v = 0; v < rest.size(); ++v) {
+            if (region(v) != 0 && region(v) != 3) continue;
+            const glm::dvec3 p = to_frame(rest[v]);
+            if (p.z < front) continue;
+            const auto u = upper.at(p.x), l = lower.at(p.x);
+            if (!u || !l) continue;
+            const double h = p.y - u->y;
+            if (h < -tolerance || h >= upper_height) continue;
+            const double taper = widest > 0 ? std::clamp((u->y - l->y) / (kHoldFullOpening * widest), 0.0, 1.0) : 0.0;
+            hold[v] = std::min(hold[v], 1.0 - taper * (1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0))));
+        }
+    }
+    return hold;
+}
 
 double clamp_eye(int channel, double c) {
     const auto& r = channel == kBlinkL || channel == kBlinkR ? kBlinkRange
@@ -141,9 +189,7 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const 
         const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
         const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
         const glm::dvec3 lid_centre = 0.5 * (point(e.lower_outer) + point(e.lower_inner));
-        double widest = 0;
-        for (const auto& q : upper.p)
-            if (const auto lq = lower.at(q.x)) widest = std::max(widest, q.y - lq->y);
+        const double widest = widest_opening(upper, lower);
         const glm::dvec2 cheek(lid_centre.x + e.outward * 0.03 * s, lid_centre.y - kCheekCentreBelowLidFraction * s);
         auto& blink = lids.basis[static_cast<std::size_t>(e.blink)];
         auto& raise = lids.basis[static_cast<std::size_t>(e.cheek)];

@@ -73,6 +73,16 @@ inline constexpr double kLidEyeClearanceFraction = 0.006;
 //! 48, 54, 57, 62, 66 is absent.
 Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const MouthParts* parts = nullptr);
 
+//! The share of a linear muscle's displacement each rest vertex keeps (docs/model.md 6.7): 1
+//! everywhere but on the upper lid, where it falls from 1 at the lid crease
+//! (kUpperLidHeightFraction above the lid line) to 0 at the lid margin, less toward the eye
+//! corners. The margin belongs to the lid's own channel (the blink channel raises and lowers it):
+//! the brow muscles pull the skin above the crease and leave the margin where it is, so the margin
+//! and the lid's inner rim, which no muscle moves, stay together. 0 on the margin wherever the eye
+//! is open at least half its widest (the landmarks 37, 38, 43, 44), fading to 1 at the corners.
+//! All 1 when a landmark 36-47 is absent.
+std::vector<double> upper_lid_hold(const Rig& rig, const std::vector<glm::dvec3>& rest);
+
 //! Adds the channels' displacements (contractions clamped to their ranges) to `posed`.
 //! \pre posed has the rig's (cut) vertex count.
 void pose_eyelids(const Eyelids& lids, const EyeActivations& c, std::vector<glm::dvec3>& posed);

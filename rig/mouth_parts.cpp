@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "rig/vocab/errors.h"
@@ -25,9 +26,6 @@ constexpr double kPlacementClearanceMm = 2 * kLipClearanceMm;
 constexpr double kCheckRadiusFraction = 0.6;
 // The incisors are the teeth within this many face scales of the midline.
 constexpr double kIncisorHalfWidthFraction = 0.04;
-// The iris seen through the cornea: a cap of this half-angle about the gaze, seen from the
-// eyeball's centre (an adult iris is ~11.8 mm across on a ~24 mm eyeball: asin(5.9 / 12)).
-constexpr double kIrisHalfAngleDeg = 29.5;
 // Soft tissue over the gums: a gum vertex lies at least this many face scales behind the skin
 // straight in front of it (~4.5 mm; the ICT head's own is deeper, MakeHuman's lower gum, the
 // asset registered to its shallower lower face, lay ~2 mm under the labiomental skin and showed
@@ -47,6 +45,66 @@ constexpr double kDentalBladeDepth = 0.05, kDentalFloorDepth = 0.15;
 constexpr double kBackRaise = 0.09, kLowDrop = 0.05, kLowBack = 0.015;
 // The tongue body: lower-mouth vertices at least this far (horizontally) from every lower tooth.
 constexpr double kTongueInner = 0.02, kTongueOuter = 0.06;
+
+}  // namespace
+
+void cut_iris_cap(MouthParts& parts, std::vector<int>& side, int eye, const glm::dvec3& centre, const glm::dvec3& gaze,
+                  double cone) {
+    auto inside = [&](const glm::dvec3& p) { return glm::dot(glm::normalize(p - centre), gaze) > cone; };
+    std::map<std::pair<int, int>, int> crossings;
+    auto crossing = [&](int a, int b) {
+        const auto key = std::minmax(a, b);
+        if (const auto it = crossings.find(key); it != crossings.end()) return it->second;
+        const glm::dvec3 pa = parts.rest[static_cast<std::size_t>(key.first)], pb = parts.rest[static_cast<std::size_t>(key.second)];
+        const bool a_in = inside(pa);
+        double t0 = 0, t1 = 1;  // inside(pa + t0 (pb - pa)) == a_in, inside(at t1) != a_in
+        for (int k = 0; k < 48; ++k) {
+            const double t = 0.5 * (t0 + t1);
+            (inside(pa + t * (pb - pa)) == a_in ? t0 : t1) = t;
+        }
+        const int v = static_cast<int>(parts.rest.size());
+        parts.rest.push_back(pa + 0.5 * (t0 + t1) * (pb - pa));
+        parts.kind.push_back(PartKind::Sclera);
+        parts.jaw.push_back(0);
+        side.push_back(eye);
+        crossings.emplace(key, v);
+        return v;
+    };
+    std::vector<std::array<int, 3>> kept;
+    kept.reserve(parts.triangles.size());
+    for (const auto& t : parts.triangles) {
+        const auto a = static_cast<std::size_t>(t[0]);
+        if (side[a] != eye || parts.kind[a] != PartKind::Sclera) {
+            kept.push_back(t);
+            continue;
+        }
+        std::array<bool, 3> in{};
+        for (int k = 0; k < 3; ++k) in[static_cast<std::size_t>(k)] = inside(parts.rest[static_cast<std::size_t>(t[static_cast<std::size_t>(k)])]);
+        const int n = in[0] + in[1] + in[2];
+        if (n == 0) {
+            kept.push_back(t);
+            continue;
+        }
+        if (n == 3) continue;
+        // the corner on its own side of the rim first, the winding kept
+        int k = 0;
+        while (in[static_cast<std::size_t>(k)] == in[static_cast<std::size_t>((k + 1) % 3)] ||
+               in[static_cast<std::size_t>(k)] == in[static_cast<std::size_t>((k + 2) % 3)])
+            ++k;
+        const int v0 = t[static_cast<std::size_t>(k)], v1 = t[static_cast<std::size_t>((k + 1) % 3)],
+                  v2 = t[static_cast<std::size_t>((k + 2) % 3)];
+        const int e01 = crossing(v0, v1), e20 = crossing(v2, v0);
+        if (in[static_cast<std::size_t>(k)]) {  // v0 inside the cap: the quad e01 v1 v2 e20 stays
+            kept.push_back({e01, v1, v2});
+            kept.push_back({e01, v2, e20});
+        } else {  // v0 alone outside
+            kept.push_back({v0, e01, e20});
+        }
+    }
+    parts.triangles = std::move(kept);
+}
+
+namespace {
 
 struct Closest {
     glm::dvec3 point;
@@ -307,34 +365,28 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
         }
     }
     // The asset's sclera is the whole eyeball, its front a clear cornea; under it the iris mesh is
-    // a second, inner ball (its vertices face every way), untextured here: drop the sclera
-    // triangles over the iris cap (kIrisHalfAngleDeg about the gaze, from the eyeball's centre,
-    // the middle of the sclera's bounds) so that the iris shows there and white sclera round it.
+    // a second, inner ball (its vertices face every way), untextured here: cut the iris cap
+    // (kIrisHalfAngleDeg about the gaze, from the eyeball's centre, the middle of the sclera's
+    // bounds) out of the sclera so that the iris shows there and white sclera round it.
+    std::vector<int> side = asset.side;  // grows with the vertices the cut adds
     const double iris_cone = std::cos(kIrisHalfAngleDeg * std::numbers::pi / 180);
-    for (const int side : {1, -1}) {
+    for (const int eye : {1, -1}) {
         glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity()), iris(0.0);
         int ns = 0, ni = 0;
         for (std::size_t i = 0; i < parts.rest.size(); ++i) {
-            if (asset.side[i] != side) continue;
+            if (side[i] != eye) continue;
             if (parts.kind[i] == PartKind::Sclera) lo = glm::min(lo, parts.rest[i]), hi = glm::max(hi, parts.rest[i]), ++ns;
             if (parts.kind[i] == PartKind::Iris) iris += parts.rest[i], ++ni;
         }
         if (ns == 0 || ni == 0) continue;
         const glm::dvec3 centre = 0.5 * (lo + hi);
-        const glm::dvec3 gaze = glm::normalize(iris / double(ni) - centre);
-        std::erase_if(parts.triangles, [&](const std::array<int, 3>& t) {
-            const auto a = static_cast<std::size_t>(t[0]);
-            if (asset.side[a] != side || parts.kind[a] != PartKind::Sclera) return false;
-            const glm::dvec3 m = (parts.rest[a] + parts.rest[static_cast<std::size_t>(t[1])] +
-                                  parts.rest[static_cast<std::size_t>(t[2])]) / 3.0;
-            return glm::dot(glm::normalize(m - centre), gaze) > iris_cone;
-        });
+        cut_iris_cap(parts, side, eye, centre, glm::normalize(iris / double(ni) - centre), iris_cone);
     }
     // the upper incisor edge onto the teeth line
     const double half_width = kIncisorHalfWidthFraction * s;
     auto move_mouth = [&](const glm::dvec3& d) {
         for (std::size_t i = 0; i < parts.rest.size(); ++i)
-            if (asset.side[i] == 0) parts.rest[i] += d;
+            if (side[i] == 0) parts.rest[i] += d;
     };
     {
         const glm::dvec3 edge = incisor_edge(parts.rest, parts.kind, PartKind::UpperTeeth, fr, T(62), half_width);

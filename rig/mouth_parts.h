@@ -42,6 +42,10 @@ inline constexpr std::array<std::string_view, kTongueActuatorCount> kTongueActua
 enum TongueActuator { kTongueTipUp = 0, kTongueDental = 1, kTongueBackUp = 2, kTongueLow = 3 };
 using TongueActivations = std::array<double, kTongueActuatorCount>;
 
+//! The iris seen through the cornea: a cap of this half-angle about the gaze, seen from the
+//! eyeball's centre (an adult iris is ~11.8 mm across on a ~24 mm eyeball: asin(5.9 / 12)).
+inline constexpr double kIrisHalfAngleDeg = 29.5;
+
 //! The upper incisor edge sits this fraction of the face scale below the resting inner upper lip
 //! P62 (~2 mm on an adult face): the same line the library's /f v/ check uses.
 inline constexpr double kTeethShowFraction = 0.025;
@@ -89,6 +93,14 @@ std::vector<glm::dvec3> pose_mouth_parts(const MouthParts& parts,
                                          const Deformer& deformer,
                                          const Activations& a,
                                          const TongueActivations& tongue);
+
+//! Cuts the sclera of eye `eye` (+1 / -1 in `side`, per vertex of `parts`) along the rim of the
+//! iris cap, the points whose direction from `centre` lies within acos(cone) of `gaze`: triangles
+//! inside the cap are dropped and those across its rim cut on it (a vertex where an edge crosses
+//! the rim, shared by both triangles of the edge, appended to `parts` and `side`), so that the
+//! iris shows through a round opening instead of one stepped along the sclera's triangles.
+void cut_iris_cap(MouthParts& parts, std::vector<int>& side, int eye, const glm::dvec3& centre, const glm::dvec3& gaze,
+                  double cone);
 
 //! Where the ray from `o` along `dir` meets triangle (a, b, c): its distance in units of |dir|,
 //! or -1 when it misses (or meets it at or behind `o`).

@@ -88,6 +88,41 @@ TEST(Eyelids, ARaisedLidTakesItsInnerRimAlong) {
     }
 }
 
+//! The brow muscles leave the upper lid margin to the lid's channel (docs/model.md 6.7): with every
+//! linear muscle at full contraction the upper-lid landmarks 37, 38, 43, 44 stay exactly where
+//! they were and every vertex within kRimRadiusFraction of them (MakeHuman's eye-labelled inner
+//! rim among them, which no muscle moves) within kNearMarginMm, while the brow above the crease
+//! still rises. Before, the frontalis
+//! drew the margin up off the rim and the raised lid of surprise showed a notch over the iris.
+TEST(Eyelids, TheMusclesLeaveTheUpperLidMarginToTheLid) {
+    constexpr double kRimRadiusFraction = 0.01, kNearMarginMm = 0.05, kMinBrowRiseMm = 2.0;
+    for (const auto& name : test::rig_face_names()) {
+        const auto& f = test::face(name);
+        const auto& rig = f.rig();
+        const auto& rest = f.mesh().positions;
+        Activations all{};
+        for (int id = kFirstLinearId; id < kActuatorCount; ++id) all[id] = rig.clamp(id)[1];
+        const auto posed = f.deformer->pose(all);
+        for (int point : {37, 38, 43, 44}) {
+            const auto lm = static_cast<std::size_t>(rig.landmarks[point]);
+            for (std::size_t v = 0; v < rest.size(); ++v) {
+                if (glm::length(rest[v] - rest[lm]) <= kRimRadiusFraction * rig.face_scale_mm) {
+                    EXPECT_LT(glm::length(posed[v] - rest[v]), kNearMarginMm) << name << " vertex " << v << " by landmark " << point;
+                }
+            }
+            EXPECT_EQ(posed[lm], rest[lm]) << name << " landmark " << point;
+        }
+        Activations brows{};
+        for (const char* m : {"frontalis_inner_l", "frontalis_inner_r", "frontalis_outer_l", "frontalis_outer_r"})
+            brows[find_actuator(m)->value] = 1.0;
+        const auto raised = f.deformer->pose(brows);
+        for (int point : {19, 24}) {  // the brow tops
+            const auto v = static_cast<std::size_t>(rig.landmarks[point]);
+            EXPECT_GT(glm::dot(raised[v] - rest[v], rig.frame.y), kMinBrowRiseMm) << name << " brow " << point;
+        }
+    }
+}
+
 //! The cheek raiser lifts the cheek and the lower lid, not the upper lid; contractions clamp.
 TEST(Eyelids, TheCheekRaiserLiftsTheCheekAndLowerLid) {
     const auto& f = test::face("ict");

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -301,27 +302,29 @@ TEST(MouthParts, EyesLookAhead) {
         SCOPED_TRACE(name);
         const auto& p = placed(name);
         for (const bool left : {true, false}) {
-            glm::dvec3 sclera(0.0), iris(0.0);
+            glm::dvec3 iris(0.0);
             int ns = 0, ni = 0;
             const double side = left ? 1.0 : -1.0;
             const auto& fr = p.face->rig().frame;
             for (std::size_t i = 0; i < p.parts.rest.size(); ++i) {
                 const auto k = p.parts.kind[i];
                 if (side * glm::dot(p.parts.rest[i] - fr.origin, fr.x) <= 0) continue;
-                if (k == rig::PartKind::Sclera) sclera += p.parts.rest[i], ++ns;
+                if (k == rig::PartKind::Sclera) ++ns;
                 if (k == rig::PartKind::Iris) iris += p.parts.rest[i], ++ni;
             }
             ASSERT_GT(ns, 0);
             ASSERT_GT(ni, 0);
-            const glm::dvec3 gaze = glm::normalize(iris / double(ni) - sclera / double(ns));
-            EXPECT_GT(glm::dot(gaze, fr.z), 0.95) << (left ? "left" : "right") << " eye";
-            // the white shows round the iris: seen from the front, the sclera triangles left cover
-            // a ring about the gaze but not its middle (the iris cap, ~30 degrees, is open)
+            // the eyeball's centre: the middle of the sclera's bounds (not its mean, which the
+            // vertices of the iris opening's rim draw forward)
             glm::dvec3 lo(1e300), hi(-1e300);
             for (std::size_t i = 0; i < p.parts.rest.size(); ++i)
                 if (p.parts.kind[i] == rig::PartKind::Sclera && side * glm::dot(p.parts.rest[i] - fr.origin, fr.x) > 0)
                     lo = glm::min(lo, p.parts.rest[i]), hi = glm::max(hi, p.parts.rest[i]);
             const glm::dvec3 centre = 0.5 * (lo + hi);
+            const glm::dvec3 gaze = glm::normalize(iris / double(ni) - centre);
+            EXPECT_GT(glm::dot(gaze, fr.z), 0.95) << (left ? "left" : "right") << " eye";
+            // the white shows round the iris: seen from the front, the sclera triangles left cover
+            // a ring about the gaze but not its middle (the iris cap, ~30 degrees, is open)
             double nearest_deg = 180;
             bool ring = false;
             for (const auto& t : p.parts.triangles) {
@@ -335,6 +338,30 @@ TEST(MouthParts, EyesLookAhead) {
             }
             EXPECT_GT(nearest_deg, 20.0) << "the iris is open to view";
             EXPECT_TRUE(ring) << "sclera round the iris";
+            // The opening is round: the sclera is cut on the cap's rim, not along its triangles.
+            // Every edge that only one sclera triangle of this eye has, near the front, lies on the
+            // rim (kIrisHalfAngleDeg from the gaze within kRimToleranceDeg), and they close a loop
+            // (each of their corners has two of them).
+            constexpr double kRimToleranceDeg = 1e-6;
+            auto angle = [&](int v) {
+                return std::acos(std::clamp(glm::dot(glm::normalize(p.parts.rest[static_cast<std::size_t>(v)] - centre), gaze), -1.0, 1.0)) * 180 / M_PI;
+            };
+            std::map<std::pair<int, int>, int> edges;
+            for (const auto& t : p.parts.triangles) {
+                if (p.parts.kind[static_cast<std::size_t>(t[0])] != rig::PartKind::Sclera ||
+                    side * glm::dot(p.parts.rest[static_cast<std::size_t>(t[0])] - fr.origin, fr.x) <= 0)
+                    continue;
+                for (int k = 0; k < 3; ++k) ++edges[std::minmax(t[static_cast<std::size_t>(k)], t[static_cast<std::size_t>((k + 1) % 3)])];
+            }
+            std::map<int, int> rim;
+            for (const auto& [e, n] : edges)
+                if (n == 1 && angle(e.first) < 60 && angle(e.second) < 60) {
+                    EXPECT_NEAR(angle(e.first), rig::kIrisHalfAngleDeg, kRimToleranceDeg);
+                    EXPECT_NEAR(angle(e.second), rig::kIrisHalfAngleDeg, kRimToleranceDeg);
+                    ++rim[e.first], ++rim[e.second];
+                }
+            EXPECT_GT(rim.size(), 12u) << "the rim has its own vertices";
+            for (const auto& [v, n] : rim) EXPECT_EQ(n, 2) << "rim vertex " << v;
         }
     }
 }

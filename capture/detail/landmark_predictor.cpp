@@ -398,6 +398,33 @@ std::shared_ptr<const ModelStore> shared_model(const std::filesystem::path& path
     return store;
 }
 
+}  // namespace
+
+dlib::point_transform_affine box_to_image(const dlib::rectangle& box) {
+    // As in dlib::find_affine_transform (geometry/point_transforms.h) called by
+    // unnormalizing_tform: the same matrix types and expression, so the same arithmetic.
+    static const dlib::matrix<double, 0, 3> pinv_p = [] {
+        dlib::matrix<double, 3, 0> p(3, 3);
+        const float from[3][2] = {{0, 0}, {1, 0}, {1, 1}};
+        for (long i = 0; i < 3; ++i) {
+            p(0, i) = from[i][0];
+            p(1, i) = from[i][1];
+            p(2, i) = 1;
+        }
+        return dlib::matrix<double, 0, 3>(dlib::pinv(p));
+    }();
+    const dlib::vector<float, 2> to[3] = {box.tl_corner(), box.tr_corner(), box.br_corner()};
+    dlib::matrix<double, 2, 0> q(2, 3);
+    for (long i = 0; i < 3; ++i) {
+        q(0, i) = to[i].x();
+        q(1, i) = to[i].y();
+    }
+    const dlib::matrix<double, 2, 3> m = q * pinv_p;
+    return dlib::point_transform_affine(dlib::subm(m, 0, 0, 2, 2), dlib::colm(m, 2));
+}
+
+namespace {
+
 class FastPredictor final : public LandmarkPredictor {
 public:
     FastPredictor(std::shared_ptr<const ModelStore> model, Cascade cascade, const char* build)
@@ -407,7 +434,7 @@ public:
         CV_Assert(grey.type() == CV_8UC1);
         // dlib's box-to-image transform, taken from dlib itself so the doubles are its own.
         const dlib::rectangle r(box.x, box.y, box.x + box.width - 1, box.y + box.height - 1);
-        const dlib::point_transform_affine to_img = dlib::impl::unnormalizing_tform(r);
+        const dlib::point_transform_affine to_img = box_to_image(r);
         const auto& M = to_img.get_m();
         const auto& B = to_img.get_b();
         const BoxTransform T{M(0, 0), M(0, 1), M(1, 0), M(1, 1), B(0), B(1)};

@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <memory>
 
+#include <dlib/geometry/point_transforms.h>
+#include <dlib/geometry/rectangle.h>
 #include <glm/glm.hpp>
 #include <opencv2/core.hpp>
 
@@ -23,6 +25,12 @@ public:
     //! "avx2" or "baseline".
     virtual const char* build() const = 0;
 };
+
+//! dlib's box-to-image transform of its shape predictor (dlib::impl::unnormalizing_tform: the
+//! affine map taking (0,0), (1,0), (1,1) to the box's corners), the same doubles. dlib solves
+//! it as Q * pinv(P) with an SVD per call; P, the three unit-square corners, is the same for
+//! every box, so pinv(P) is taken from dlib once and only the product is formed per box.
+dlib::point_transform_affine box_to_image(const dlib::rectangle& box);
 
 //! \throw oris::IoError when the model is missing, unreadable or not a 68-point predictor.
 std::unique_ptr<LandmarkPredictor> load_landmark_predictor(const std::filesystem::path& model);

@@ -50,6 +50,23 @@ const Reference& reference() {
     return *r;
 }
 
+// The box-to-image transform with pinv taken once (detail::box_to_image) against dlib's own
+// unnormalizing_tform, on boxes of every size and place a 4K frame holds, negative corners
+// included: the same doubles, compared bit for bit.
+TEST(BoxToImage, SameDoublesAsDlibsUnnormalizingTform) {
+    std::mt19937 rng(12);
+    std::uniform_int_distribution<long> corner(-200, 3840), side(1, 2000);
+    for (int k = 0; k < 20000; ++k) {
+        const long x = corner(rng), y = corner(rng);
+        const dlib::rectangle r(x, y, x + side(rng) - 1, y + side(rng) - 1);
+        const auto ours = detail::box_to_image(r), theirs = dlib::impl::unnormalizing_tform(r);
+        for (long i = 0; i < 2; ++i) {
+            for (long j = 0; j < 2; ++j) ASSERT_EQ(ours.get_m()(i, j), theirs.get_m()(i, j)) << r;
+            ASSERT_EQ(ours.get_b()(i), theirs.get_b()(i)) << r;
+        }
+    }
+}
+
 class PredictorMatchesDlib : public ::testing::TestWithParam<std::string> {
 protected:
     void SetUp() override {

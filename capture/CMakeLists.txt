@@ -19,6 +19,7 @@ oris_add_module(capture
     detail/chroma.cpp
     detail/mpeg_ps.cpp
     detail/lip_refine.cpp
+    detail/lip_closure.cpp
   PUBLIC oris::trackio oris::speech
   PRIVATE ${OpenCV_LIBS} dlib::dlib nlohmann_json::nlohmann_json)
 target_include_directories(oris_capture SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

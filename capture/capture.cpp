@@ -17,6 +17,7 @@
 #include "capture/detail/chroma.h"
 #include "capture/detail/face_tracker.h"
 #include "capture/detail/head_pose.h"
+#include "capture/detail/lip_closure.h"
 #include "capture/detail/lip_refine.h"
 #include "capture/detail/mpeg_ps.h"
 #include "capture/lip_geometry.h"
@@ -95,6 +96,7 @@ struct RawFrame {
     double confidence = 0;
     Points68 points{};  // image pixels; in painted-lip mode only 48..67 are set
     std::optional<HeadPose> pose;
+    bool lips_closed = false;  // the picture shows the inner lips closed (detail/lip_closure.h)
 };
 
 // The earlier frames the tracker found by tracking backward from a face its search found
@@ -328,6 +330,8 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     if (painted) key = detail::ChromaKey{options.lip_colour->rgb, options.colour_tolerance_deg};
     const auto refine = painted ? std::nullopt : refine_settings(options.refine_lips);
     int unrefined_grey = 0;  // valid frames left unrefined because the video has no colour
+    const bool closure = !painted && options.lip_closure;
+    int closure_unmeasured = 0;  // valid frames whose closure could not be read (no colour, ...)
 
     Video v = open_video(video, "video");
     std::optional<Video> side;
@@ -365,6 +369,14 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
             r.valid = t.found;
             r.confidence = t.confidence;
             r.points = t.points;
+            // Closure is read on dlib's points (before any refinement moves them).
+            if (r.valid && closure) {
+                const auto e = img.channels() == 3
+                                   ? detail::lip_closure(img, r.points, glm::length(r.points[45] - r.points[36]))
+                                   : detail::ClosureEvidence{};
+                r.lips_closed = e.closed;
+                if (!e.measured) ++closure_unmeasured;
+            }
             // The tracker follows the landmarks it found; the refined ones are measured only.
             if (r.valid && refine && img.channels() == 3)
                 detail::refine_lips(img, r.points, glm::length(r.points[45] - r.points[36]), *refine);
@@ -421,6 +433,21 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
         s_ref = median(s);
         if (options.smooth)
             smooth_runs(raw, v.fps, s_ref, {options.smooth_min_cutoff_hz, options.smooth_beta, 4.0});
+        // After smoothing, so a closure keeps openness 0 (smoothing would lift a 2-frame one).
+        // dlib's gap on the closed frames is this clip's closed-lip offset: it is taken off every
+        // frame, so an open frame's openness is measured from lips that meet, and a frame as
+        // nearly closed as the marked ones does not stay 2-4 mm open beside a closure.
+        if (closure) {
+            std::vector<const Points68*> closed;
+            for (const auto& r : raw)
+                if (r.valid && r.lips_closed) closed.push_back(&r.points);
+            const auto offsets = detail::closed_lip_offsets(closed);
+            for (auto& r : raw) {
+                if (!r.valid) continue;
+                if (r.lips_closed) detail::close_inner_lips(r.points);
+                else detail::remove_closed_lip_offset(r.points, offsets);
+            }
+        }
     }
 
     // ---- scale: pixels to millimetres ----
@@ -442,6 +469,14 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
     track.lip_refinement = painted ? "off" : to_string(options.refine_lips);
     if (unrefined_grey > 0)  // say so rather than record a refinement that did not happen
         track.lip_refinement += " (not applied on " + std::to_string(unrefined_grey) + " grey frames)";
+    if (closure) {
+        const auto closed = std::count_if(raw.begin(), raw.end(), [](const RawFrame& r) { return r.valid && r.lips_closed; });
+        track.lip_closure = "on: " + std::to_string(closed) + " of " + std::to_string(valid_count) + " valid frames closed";
+        if (closure_unmeasured > 0)
+            track.lip_closure += " (" + std::to_string(closure_unmeasured) + " not measured: no colour or mouth at the border)";
+    } else {
+        track.lip_closure = "off";
+    }
 
     // ---- head frame and neutral ----
     // The neutral frames: the first valid ones, or the run of valid frames whose inner lips are

@@ -124,6 +124,14 @@ struct CaptureOptions {
     //! Which lip landmarks are moved onto the lip-colour edge after tracking (LipRefinement);
     //! not used in painted-lip mode, whose points come from the paint's edges already.
     LipRefinement refine_lips;
+    //! Lip closure (capture/README.md, "Lip closure"; detail/lip_closure.h): on a frame whose
+    //! picture between dlib's inner-lip points shows only lip (no dark cavity, no teeth) and
+    //! whose inner gap is small, the inner lips are taken as closed (each inner pair moved to its
+    //! midpoint: openness 0), and dlib's gap on those frames, the clip's closed-lip offset, is
+    //! taken off the others. Needs colour frames; not in painted-lip mode. Off by default: it
+    //! reads s1's closures right, but `oris eval resynth` within talker falls from 0.72 to 0.65
+    //! with it (capture/README.md).
+    bool lip_closure = false;
     //! Painted-lip mode: lips by chroma key in this colour (front and profile).
     std::optional<LipColour> lip_colour;
     double colour_tolerance_deg = 20.0;  //!< hue difference accepted as lip paint, degrees (0, 90]

@@ -44,7 +44,7 @@ struct BuildOpts {
     double tolerance_mm = 0.5;
     double report_tolerance_mm = 1.0;
     int key_frames = 6;
-    bool no_fill = false, no_recognise = false, fit_neutral = false;
+    bool no_fill = false, no_recognise = false, fit_neutral = false, lip_closure = false;
 };
 
 void build_command(const BuildOpts& o, Report& report) {
@@ -61,6 +61,7 @@ void build_command(const BuildOpts& o, Report& report) {
     const auto face = rig::load_rigged_face(o.rig);
     author::CorpusOptions opt;
     opt.capture.model = o.model;
+    opt.capture.lip_closure = o.lip_closure;
     opt.jobs = o.jobs;
     opt.recognise = !o.no_recognise;
     opt.build.tolerance_mm = o.tolerance_mm;
@@ -174,6 +175,7 @@ void add_build_command(CLI::App& app, Report& report) {
                     "library whose targets, rescaled, fill visemes no clip covers and whose emotions are kept "
                     "(default: starter_library.json beside the rig; 'none')");
     cmd->add_flag("--no-fill", o->no_fill, "leave uncovered visemes as the starter has them (not refitted)");
+    cmd->add_flag("--lip-closure", o->lip_closure, "capture with lip closure (oris capture --lip-closure)");
     cmd->add_flag("--fit-neutral", o->fit_neutral,
                   "solve the talker's neutral posture with the visemes, one for the pooled clips "
                   "(docs/model.md 15.2)");

@@ -35,7 +35,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         bool neutral_closed = false;
         std::string neutral = capture::to_string(capture::CaptureOptions{}.neutral);
         std::string refine_lips = capture::to_string(capture::CaptureOptions{}.refine_lips);
-        bool no_smooth = false, quiet = false;
+        bool no_smooth = false, quiet = false, lip_closure = false;
     };
     auto o = std::make_shared<Opts>();
     cmd->add_option("video", o->video, "video file (MPEG, MP4, AVI, ...), an image, or an image pattern like f%04d.png")->required();
@@ -79,6 +79,9 @@ void add_capture_command(CLI::App& app, Report& report) {
     cmd->add_option("--smooth-beta", o->smooth_beta, "One Euro filter: cut-off rise per face scale per second (default 20)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_flag("--no-smooth", o->no_smooth, "no temporal filtering of the landmarks");
+    cmd->add_flag("--lip-closure", o->lip_closure,
+                  "close the inner lips (openness 0) where the picture between them shows only lip, and take "
+                  "dlib's gap there off the other frames (off by default)");
     cmd->add_flag("-q,--quiet", o->quiet, "no progress bar");
     cmd->callback([o, &report] {
         const std::string ext = lower_extension(o->out);
@@ -104,6 +107,7 @@ void add_capture_command(CLI::App& app, Report& report) {
         opt.neutral_frames = o->neutral_frames;
         opt.neutral = o->neutral_closed ? capture::NeutralChoice::Closed : capture::parse_neutral_choice(o->neutral);
         opt.refine_lips = capture::parse_lip_refinement(o->refine_lips);
+        opt.lip_closure = o->lip_closure;
         opt.colour_tolerance_deg = o->colour_tolerance;
         if (!o->lip_colour.empty()) opt.lip_colour = capture::parse_lip_colour(o->lip_colour);
         if (!o->profile.empty()) opt.profile = o->profile;
@@ -161,7 +165,8 @@ void add_capture_command(CLI::App& app, Report& report) {
                           {"width_mm_range", {wmin, wmax}},
                           {"neutral_mm", jsonio::lip_dims_to_json(track.neutral_mm, "neutral_mm")},
                           {"neutral_method", track.neutral_method},
-                          {"lip_refinement", track.lip_refinement}};
+                          {"lip_refinement", track.lip_refinement},
+                          {"lip_closure", track.lip_closure}};
         if (!o->overlay.empty()) report.summary["overlay"] = o->overlay;
         std::ostringstream line;
         line.setf(std::ios::fixed);

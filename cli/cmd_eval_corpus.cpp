@@ -37,7 +37,7 @@ struct ResynthOpts {
     std::string rig, manifest, starter;
     std::vector<std::string> clips;
     int jobs = 1, max_lag = 2;
-    bool speech_only = false;
+    bool speech_only = false, lip_closure = false;
     std::string library_from = "others";
 };
 
@@ -58,6 +58,7 @@ void add_resynth(CLI::App& eval, Report& report) {
         ->capture_default_str()->check(CLI::IsMember({"others", "all", "own"}));
     cmd->add_flag("--speech-only", o->speech_only,
                   "compare only the frames from the first phone's start to the last one's end (not the pauses)");
+    cmd->add_flag("--lip-closure", o->lip_closure, "capture with lip closure (oris capture --lip-closure)");
     cmd->callback([o, &report] {
         std::vector<author::ClipSpec> clips;
         if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
@@ -68,6 +69,7 @@ void add_resynth(CLI::App& eval, Report& report) {
         if (starter.empty()) starter = (std::filesystem::path(o->rig).parent_path() / "starter_library.json").string();
         author::ResynthOptions opt;
         opt.corpus.jobs = o->jobs;
+        opt.corpus.capture.lip_closure = o->lip_closure;
         opt.corpus.build.base = author::BaseLibrary{library::read_library(starter), starter};
         opt.corpus.build.fill_uncovered = true;
         opt.max_lag = o->max_lag;
@@ -115,7 +117,7 @@ struct IdentifyOpts {
     std::string rig, manifest, starter, image;
     std::vector<std::string> clips;
     int jobs = 1;
-    bool no_appearance = false;
+    bool no_appearance = false, lip_closure = false;
 };
 
 std::string percent(double v) { return fixed(100 * v, 0); }
@@ -138,6 +140,7 @@ void add_identify(CLI::App& eval, Report& report) {
     cmd->add_option("--image", o->image, "write the confusion matrix of the built library (PNG)");
     cmd->add_flag("--no-appearance", o->no_appearance,
                   "lip dimensions only (no mouth-crop cavity feature)");
+    cmd->add_flag("--lip-closure", o->lip_closure, "capture with lip closure (oris capture --lip-closure)");
     cmd->callback([o, &report] {
         std::vector<author::ClipSpec> clips;
         if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
@@ -148,6 +151,7 @@ void add_identify(CLI::App& eval, Report& report) {
         if (starter.empty()) starter = (std::filesystem::path(o->rig).parent_path() / "starter_library.json").string();
         author::CorpusOptions opt;
         opt.jobs = o->jobs;
+        opt.capture.lip_closure = o->lip_closure;
         opt.build.base = author::BaseLibrary{library::read_library(starter), starter};
         opt.build.fill_uncovered = true;
         const auto built = author::build_from_clips(face, clips, opt);

@@ -78,6 +78,7 @@ void write_lip_track(const std::filesystem::path& path, const LipTrack& t) {
     j["neutral_mm"] = jsonio::lip_dims_to_json(t.neutral_mm, "lip track: neutral_mm");
     if (!t.neutral_method.empty()) j["neutral_method"] = t.neutral_method;
     if (!t.lip_refinement.empty()) j["lip_refinement"] = t.lip_refinement;
+    if (!t.lip_closure.empty()) j["lip_closure"] = t.lip_closure;
     ordered_json frames = ordered_json::array();
     for (const auto& f : t.frames) {
         ordered_json fj;
@@ -133,6 +134,7 @@ LipTrack read_lip_track(const std::filesystem::path& path) {
     // Optional (recorded since capture could choose them).
     if (j.contains("neutral_method")) t.neutral_method = get<std::string>(j, "neutral_method", where);
     if (j.contains("lip_refinement")) t.lip_refinement = get<std::string>(j, "lip_refinement", where);
+    if (j.contains("lip_closure")) t.lip_closure = get<std::string>(j, "lip_closure", where);
     if (!j.contains("frames") || !j["frames"].is_array()) throw InvalidInput(where + ": frames: expected an array");
     for (std::size_t i = 0; i < j["frames"].size(); ++i) {
         const auto& fj = j["frames"][i];

@@ -6,7 +6,8 @@
 //! JSON: {"format": "oris-lip-track", "version": 1, "source": ..., "profile": ...|null, "fps",
 //!        "width", "height", "mm_per_px", "scale_source", "face_scale_px",
 //!        "neutral_mm": {"width": ..., ...}, "neutral_method": "first-frames"|"closed",
-//!        "lip_refinement": "off"|"inner,corners"|... (both optional),
+//!        "lip_refinement": "off"|"inner,corners"|..., "lip_closure": "off"|"on: N of M valid
+//!        frames closed" (all three optional),
 //!        "frames": [{"index", "time_s", "valid", "confidence",
 //!                    "mouth_px": [[x, y] x 20] | null, "head_pose": {"rotation", "translation_mm",
 //!                    "yaw_deg", "pitch_deg", "roll_deg"} | null,

@@ -49,6 +49,9 @@ struct LipTrack {
     //! Which lip landmarks were refined on the image after tracking ("off", or a list such as
     //! "inner,corners"); empty when not recorded (tracks written before it was).
     std::string lip_refinement;
+    //! Whether closed inner lips were read from the picture ("off", or "on: N of M valid frames
+    //! closed"); empty when not recorded (tracks written before it was).
+    std::string lip_closure;
     std::vector<LipFrame> frames;
 };
 

@@ -10,6 +10,7 @@ add_executable(capture_test
   errors_test.cpp
   painted_test.cpp
   refine_test.cpp
+  closure_test.cpp
   predictor_test.cpp
   model_cache_test.cpp)
 target_link_libraries(capture_test PRIVATE oris::capture oris::trackio oris::rig oris::render ${OpenCV_LIBS}

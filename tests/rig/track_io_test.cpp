@@ -58,13 +58,16 @@ TEST(TrackIo, JsonRoundTripKeepsAbsenceAsAbsence) {
     // How the track was made is optional: absent stays empty.
     EXPECT_TRUE(back.neutral_method.empty());
     EXPECT_TRUE(back.lip_refinement.empty());
+    EXPECT_TRUE(back.lip_closure.empty());
     auto made = t;
     made.neutral_method = "closed";
     made.lip_refinement = "inner,corners";
+    made.lip_closure = "on: 39 of 75 valid frames closed";
     write_lip_track(tmp("m.json"), made);
     const auto back2 = read_lip_track(tmp("m.json"));
     EXPECT_EQ(back2.neutral_method, "closed");
     EXPECT_EQ(back2.lip_refinement, "inner,corners");
+    EXPECT_EQ(back2.lip_closure, "on: 39 of 75 valid frames closed");
 }
 
 TEST(TrackIo, TsvHasAHeaderAndARowPerFrame) {

@@ -5,6 +5,7 @@ oris_add_module(author
   SOURCES
     build.cpp
     corpus_build.cpp
+    manifest.cpp
     eval_corpus.cpp
     mouth_appearance.cpp
     refit.cpp
@@ -12,6 +13,7 @@ oris_add_module(author
     report_html.cpp
     eval_scans.cpp
     calibrate.cpp
+    shape_map.cpp
     arkit.cpp
   PUBLIC oris::capture oris::fit oris::library oris::media oris::render oris::rig oris::speech)
 target_compile_options(oris_author PRIVATE -Wno-maybe-uninitialized)  # OpenMesh via rig headers

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "author/build.h"
+#include "author/manifest.h"
 #include "author/report_html.h"
 #include "capture/capture.h"
 #include "capture/key_postures.h"
@@ -23,14 +24,6 @@
 
 namespace oris::author {
 
-//! One clip of a corpus and what is known about its speech.
-struct ClipSpec {
-    std::filesystem::path video;
-    std::optional<std::filesystem::path> transcript;  //!< any format oris reads
-    std::optional<std::string> text;                  //!< what is said, aligned on the clip's audio
-    std::string talker;                               //!< "" = from the file name or unknown
-};
-
 //! The sentence a GRID file name spells ("swwp2s", "s1_bbas3a.mpg", "id2_vcd_swwp2s.mpg": its
 //! last 6 letters before the extension): command, colour, preposition, letter, digit, adverb
 //! ("set white with p two soon"); nullopt when the name does not follow GRID's grammar.
@@ -38,12 +31,6 @@ std::optional<std::string> grid_sentence(const std::filesystem::path& clip);
 
 //! The talker a file name names ("s1_bbas3a.mpg" -> "s1"); "" when it names none.
 std::string talker_from_name(const std::filesystem::path& clip);
-
-//! A manifest: one clip a line, tab-separated `video [transcript] [text] [talker]`; an empty
-//! field or "-" is none; blank lines and lines starting with '#' are skipped, and a first line
-//! whose first field is "video" (a header). Relative paths are from the manifest's folder.
-//! \throw oris::IoError (unreadable) / oris::InvalidInput naming the file and line.
-std::vector<ClipSpec> read_manifest(const std::filesystem::path& path);
 
 //! Seconds spent per stage (summed over the clips for the map's stages).
 struct StageTimes {

@@ -111,14 +111,6 @@ const std::vector<MuscleMatch>& arkit_muscle_matches() {
     return table;
 }
 
-std::vector<int> match_actuators(const std::string& name, const std::string& where) {
-    if (const auto id = find_actuator(name)) return {id->value};
-    const auto l = find_actuator(name + "_l"), r = find_actuator(name + "_r");
-    if (l && r) return {l->value, r->value};
-    throw InvalidInput(where + ": '" + name + "' is not a muscle (an actuator name such as "
-                       "'zygomatic_major_l', or a pair's base name such as 'zygomatic_major')");
-}
-
 ScanEvaluation evaluate_scans(const rig::RiggedFace& face, const ScanSet& set, const ScanEvalOptions& options) {
     options.fit.validate();
     const detail::FaceModel here(face);

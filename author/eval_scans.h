@@ -15,6 +15,7 @@
 
 #include <glm/glm.hpp>
 
+#include "author/shape_map.h"
 #include "fit/fit_pose.h"
 #include "rig/rig_io.h"
 #include "rig/vocab/lip_dimensions.h"
@@ -56,10 +57,6 @@ struct MuscleMatch {
 };
 //! The default muscle-to-shape table for ARKit-named sets (docs/model.md 12.4).
 const std::vector<MuscleMatch>& arkit_muscle_matches();
-
-//! The actuator ids a match name stands for: one id, or the (_l, _r) pair of a base name.
-//! \throw oris::InvalidInput "<where>: '<name>' is not a muscle ..." for an unknown name.
-std::vector<int> match_actuators(const std::string& name, const std::string& where);
 
 struct ScanEvalOptions {
     //! Shapes whose lips are fitted: names starting with one of these (empty = every shape).

@@ -421,11 +421,13 @@ std::vector<AnimationFrame> animate_at(const speech::PhonemeTimeline& timeline,
     enforce_closures(speech, keys, times, options.closure_window_fraction, 0.5 / options.fps);
     const auto blended = blend_emotion(speech, keys, times, mood, lib, options);
     auto eyes = eye_track(mood, options, times);
-    const auto tuck = lip_tuck_track(timeline, times);  // /f v/'s lower lip (library/tongue.h)
-    for (std::size_t i = 0; i < times.size(); ++i)
-        eyes[i][rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, options.speech_weight * tuck[i]);
+    // /f v/'s lower lip and the tongue, one key and interpolation pass (library/tongue.h)
+    const auto channels = speech_channel_track(timeline, times);
     std::vector<AnimationFrame> frames(times.size());
-    for (std::size_t i = 0; i < times.size(); ++i) frames[i] = {times[i], blended[i], eyes[i]};
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        eyes[i][rig::kLipTuck] = rig::clamp_eye(rig::kLipTuck, options.speech_weight * channels[i].lip_tuck);
+        frames[i] = {times[i], blended[i], eyes[i], channels[i].tongue};
+    }
     return frames;
 }
 

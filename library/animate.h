@@ -16,6 +16,7 @@
 #include "speech/transcript.h"
 #include "library/eyes.h"
 #include "library/viseme_library.h"
+#include "rig/mouth_parts.h"
 #include "rig/vocab/muscles.h"
 
 namespace oris::library {
@@ -137,8 +138,11 @@ struct AnimationFrame {
     Activations contractions;
     //! The face's channels (rig/eyelids.h): the emotions' eyelid and cheek channels (mixed_eyes),
     //! with the blinks closing both lids over them: blink = e + closure * (1 - e); and the
-    //! speech's lip tuck (lip_tuck_track, library/tongue.h).
+    //! speech's lip tuck (speech_channel_track, library/tongue.h).
     rig::EyeActivations eyes{};
+    //! The tongue's postures (rig/mouth_parts.h), keyed and interpolated with the lip tuck in one
+    //! pass (speech_channel_track, library/tongue.h).
+    rig::TongueActivations tongue{};
 };
 
 //! The eye channels at t: the mood's (mixed_eyes), with the blinks starting at `starts` closing

@@ -83,8 +83,8 @@ public:
     //! The channels that are not muscles at t, what `oris animate` writes beside the contractions
     //! (rig/eyelids.h, rig/mouth_parts.h): the eyelid and cheek channels of the mood with the
     //! blinks (options.blinks; eye_track's timing, the same seed the same blinks), the lip tuck
-    //! and the tongue postures of the phones (lip_tuck_track and tongue_track over the phones
-    //! near t, equal to the whole-transcript tracks at t <= channels_final_until() within 1e-9).
+    //! and the tongue postures of the phones (speech_channel_track over the phones near t, equal
+    //! to the whole-transcript animation's at t <= channels_final_until() within 1e-9).
     //! A stream of weight frames has no phones: its tuck and tongue are the frame's viseme weights
     //! times each viseme's (lip_tuck, tongue_posture), clamped.
     struct Channels {

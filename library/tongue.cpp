@@ -60,18 +60,6 @@ std::vector<std::array<double, N>> channel_track(const speech::PhonemeTimeline& 
 
 }  // namespace
 
-std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
-                                                 const std::vector<double>& times) {
-    return channel_track<rig::kTongueActuatorCount>(timeline, times, tongue_posture);
-}
-
-std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, const std::vector<double>& times) {
-    const auto t = channel_track<1>(timeline, times, [](int code) { return std::array<double, 1>{lip_tuck(code)}; });
-    std::vector<double> out(t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) out[i] = t[i][0];
-    return out;
-}
-
 std::vector<SpeechChannels> speech_channel_track(const speech::PhonemeTimeline& timeline,
                                                  const std::vector<double>& times) {
     constexpr std::size_t n = rig::kTongueActuatorCount;

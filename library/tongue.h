@@ -1,8 +1,8 @@
 #pragma once
-//! \file The tongue's postures per phoneme and over time. The four tongue actuators
-//! (rig/mouth_parts.h) are driven like the muscles: each viseme has a tongue target, the
-//! animator's keys interpolate them (monotone cubic between key centres), and their
-//! contractions are written beside the muscles' (`tongue_*` columns).
+//! \file The tongue's postures and the lower-lip tuck per phoneme and over time. The four tongue
+//! actuators (rig/mouth_parts.h) and the tuck are driven like the muscles: each viseme has a
+//! target, the animator's keys interpolate them (monotone cubic between key centres), and their
+//! contractions are written beside the muscles' (`tongue_*` and `lip_tuck` columns).
 
 #include <vector>
 
@@ -17,20 +17,16 @@ namespace oris::library {
 //! /k g ng/, low for the open vowels, at rest otherwise. \pre 0 <= code < kVisemeCount
 rig::TongueActivations tongue_posture(int code);
 
-//! The tongue's contractions at each time of `times` for a timed phoneme sequence: one key per
-//! phoneme at its middle (as the muscles' keys), interpolated.
-std::vector<rig::TongueActivations> tongue_track(const speech::PhonemeTimeline& timeline,
-                                                 const std::vector<double>& times);
-
 //! The lower-lip tuck (rig/eyelids.h kLipTuck, docs/model.md 6.8) of a DECtalk code: 1 for the
 //! labiodentals /f v/, whose lower lip is drawn against the upper incisors, 0 otherwise.
 //! \pre 0 <= code < kVisemeCount
 double lip_tuck(int code);
 
-//! The lip tuck at each time of `times`, keyed and interpolated as the tongue is.
-std::vector<double> lip_tuck_track(const speech::PhonemeTimeline& timeline, const std::vector<double>& times);
-
-//! Both at once (one key and interpolation pass): tongue_track and lip_tuck_track.
+//! The tongue's contractions and the lip tuck at each time of `times` for a timed phoneme
+//! sequence: one key per phoneme at its middle (as the muscles' keys), interpolated, each channel
+//! clamped to [0, 1]. The one definition of both tracks: library::animate's frames
+//! (AnimationFrame::tongue, the tuck in AnimationFrame::eyes) and the stream's channels
+//! (library/stream.h) are made by it.
 struct SpeechChannels {
     rig::TongueActivations tongue{};
     double lip_tuck = 0;

@@ -71,7 +71,6 @@ void write_plot(const fs::path& path,
 void write_speech_glb(const AnimateOutputs& outputs,
                       const rig::RiggedFace& face,
                       const std::vector<library::AnimationFrame>& frames,
-                      const std::vector<rig::TongueActivations>& tongue,
                       double fps,
                       std::vector<std::string>& written) {
     gltf::GlbRequest request;
@@ -95,11 +94,10 @@ void write_speech_glb(const AnimateOutputs& outputs,
             w[named + static_cast<std::size_t>(id)] = hi > 0 ? c[id] / hi : 0.0;
         }
         // the eyelid, cheek and tongue channels are linear in their contractions, targets at 1
-        const std::size_t i = anim.weights.size();
         for (int k = 0; k < rig::kEyeActuatorCount; ++k)
             w[channels + library::channel_entry_of_eye(k)] = rig::clamp_eye(k, f.eyes[static_cast<std::size_t>(k)]);
         for (int k = 0; k < rig::kTongueActuatorCount; ++k)
-            w[channels + library::channel_entry_of_tongue(k)] = tongue[i][static_cast<std::size_t>(k)];
+            w[channels + library::channel_entry_of_tongue(k)] = f.tongue[static_cast<std::size_t>(k)];
         anim.weights.push_back(std::move(w));
         anim.jaw.push_back(c[kJawId]);
     }
@@ -127,13 +125,9 @@ fs::path glb_audio_path(const fs::path& glb) { return fs::path(glb).replace_exte
 
 void write_curves(const fs::path& path,
                   const std::vector<library::AnimationFrame>& frames,
-                  const std::vector<rig::TongueActivations>& tongue,
                   const std::vector<LipDimensions>& lips,
                   CurveColumns columns) {
     const bool contractions = columns == CurveColumns::ContractionsAndLipDimensions;
-    if (contractions && tongue.size() != frames.size())
-        throw InvalidInput("curves: " + std::to_string(tongue.size()) + " tongue rows for " +
-                           std::to_string(frames.size()) + " frames");
     write_file_atomically(path, [&](std::ostream& out) {
         out << "time_s";
         if (contractions) {
@@ -150,7 +144,7 @@ void write_curves(const fs::path& path,
                     out << ',' << general(frames[i].contractions[p]);
                 for (int k = 0; k < rig::kEyeActuatorCount; ++k)
                     out << ',' << general(rig::clamp_eye(k, frames[i].eyes[static_cast<std::size_t>(k)]));
-                for (double c : tongue[i]) out << ',' << general(c);
+                for (double c : frames[i].tongue) out << ',' << general(c);
             }
             for (int d = 0; d < kLipDimCount; ++d) {
                 const auto& v = lips[i].mm[static_cast<std::size_t>(d)];
@@ -181,10 +175,8 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
     report.lips.resize(frames.size());
 
     // Poses every frame, measures its lips, and hands it to the encoder and the meshes folder.
-    // the tongue's postures, driven like the muscles (library/tongue.h)
     std::vector<double> times;
     for (const auto& f : frames) times.push_back(f.time_s);
-    const auto tongue = library::tongue_track(timeline, times);
     auto pose_frames = [&](media::VideoEncoder* video, render::Renderer* renderer) {
         if (!outputs.meshes.empty()) fs::create_directories(outputs.meshes);
         const rig::MouthParts* parts = video && outputs.video->parts ? &*outputs.video->parts : nullptr;
@@ -196,7 +188,7 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
             report.lips[i] = rig::measure_lips(face.rig, posed, face.mesh.positions);
             if (video && parts) {
                 const auto extra = media::extra_parts(
-                    *parts, rig::pose_mouth_parts(*parts, deformer, frames[i].contractions, tongue[i]));
+                    *parts, rig::pose_mouth_parts(*parts, deformer, frames[i].contractions, frames[i].tongue));
                 video->add(media::render_face(*renderer, face, posed, outputs.video->view, false, &extra));
             } else if (video) {
                 video->add(media::render_face(*renderer, face, posed, outputs.video->view, false));
@@ -232,7 +224,7 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
     if (!outputs.curves.empty()) {
         switch (outputs.curves_format) {
             case CurvesFormat::Oris:
-                write_curves(outputs.curves, frames, tongue, report.lips, outputs.curve_columns);
+                write_curves(outputs.curves, frames, report.lips, outputs.curve_columns);
                 break;
             case CurvesFormat::Oculus:
                 write_oculus_curves(outputs.curves, times, oculus_weights(timeline, lib, times));
@@ -250,7 +242,7 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
         write_plot(outputs.plot, outputs.plot_title, timeline, frames, report.lips);
         report.written.push_back(outputs.plot.string());
     }
-    if (!outputs.glb.empty()) write_speech_glb(outputs, face, frames, tongue, options.fps, report.written);
+    if (!outputs.glb.empty()) write_speech_glb(outputs, face, frames, options.fps, report.written);
     const double worst = worst_bilabial_openness(timeline, report.lips, options.fps);
     if (std::isfinite(worst)) report.max_bilabial_openness_mm = worst;
     return report;

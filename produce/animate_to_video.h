@@ -35,7 +35,7 @@ struct VideoRequest {
     int width = 640, height = 480;
     render::View view = render::View::Front;
     std::optional<AudioTrack> audio;
-    //! Teeth, gums, tongue and eyes drawn in every frame (the tongue by library::tongue_track).
+    //! Teeth, gums, tongue and eyes drawn in every frame (the tongue as library::animate keys it).
     std::optional<rig::MouthParts> parts;
 };
 
@@ -94,11 +94,10 @@ AnimateReport animate_to_video(const speech::PhonemeTimeline& timeline,
 //! The .wav written beside a .glb animation: `speech.glb` -> `speech.wav`.
 std::filesystem::path glb_audio_path(const std::filesystem::path& glb);
 
-//! Writes the curves CSV of `frames` with their tongue postures `tongue` and lip dimensions `lips`
-//! (one each per frame), atomically. \throw oris::InvalidInput when `tongue` does not match.
+//! Writes the curves CSV of `frames` (their contractions, channels and tongue postures) with
+//! their lip dimensions `lips` (one per frame), atomically.
 void write_curves(const std::filesystem::path& path,
                   const std::vector<library::AnimationFrame>& frames,
-                  const std::vector<rig::TongueActivations>& tongue,
                   const std::vector<LipDimensions>& lips,
                   CurveColumns columns);
 

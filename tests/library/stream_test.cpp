@@ -85,9 +85,6 @@ Fed feed_in_chunks(const speech::PhonemeTimeline& tl, const EmotionTrack& mood, 
                    unsigned seed, const std::string& name) {
     const auto& lib = makehuman_library();
     const auto batch = animate(tl, lib, mood, o);
-    std::vector<double> times;
-    for (const auto& f : batch) times.push_back(f.time_s);
-    const auto tongue = tongue_track(tl, times);
     StreamAnimator st(lib, o);
     for (const auto& k : mood.keys) st.push_emotion(k.time_s, k.emotion, k.weight);
     std::mt19937 rng(seed);
@@ -108,7 +105,7 @@ Fed feed_in_chunks(const speech::PhonemeTimeline& tl, const EmotionTrack& mood, 
                 ASSERT_NEAR(c.face[k], batch[next_channels].eyes[k], kStreamTol)
                     << name << " frame " << next_channels << " " << rig::kEyeActuatorNames[k];
             for (std::size_t k = 0; k < c.tongue.size(); ++k)
-                ASSERT_NEAR(c.tongue[k], tongue[next_channels][k], kStreamTol)
+                ASSERT_NEAR(c.tongue[k], batch[next_channels].tongue[k], kStreamTol)
                     << name << " frame " << next_channels << " " << rig::kTongueActuatorNames[k];
             ++next_channels;
             if (!st.finished()) ++fed.early_channels;

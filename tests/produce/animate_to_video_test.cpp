@@ -75,9 +75,7 @@ Expected expected() {
     for (const auto& f : e.frames)
         e.lips.push_back(
             rig::measure_lips(face.rig, deformer.pose(f.contractions), face.mesh.positions));
-    std::vector<double> times;
-    for (const auto& f : e.frames) times.push_back(f.time_s);
-    e.tongue = library::tongue_track(hello(), times);
+    for (const auto& f : e.frames) e.tongue.push_back(f.tongue);
     return e;
 }
 

@@ -74,6 +74,7 @@ oris_add_module(rig
     rig/deform.cpp
     rig/measure.cpp
     rig/mouth_parts.cpp
+    rig/detail/triangle_bvh.cpp
     rig/eyelids.cpp
   PUBLIC OpenMeshCore
   PRIVATE nlohmann_json::nlohmann_json)

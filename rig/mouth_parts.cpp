@@ -3,10 +3,13 @@
 #include <numbers>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
+#include "rig/detail/triangle_bvh.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/math.h"
 #include "rig/vocab/text.h"
@@ -48,41 +51,8 @@ constexpr double kBackRaise = 0.09, kLowDrop = 0.05, kLowBack = 0.015;
 // The tongue body: lower-mouth vertices at least this far (horizontally) from every lower tooth.
 constexpr double kTongueInner = 0.02, kTongueOuter = 0.06;
 
-struct Closest {
-    glm::dvec3 point;
-    double u, v, w;  // barycentric weights of the triangle's corners a, b, c
-};
-
-// Ericson, Real-Time Collision Detection 5.1.5.
-Closest closest_on_triangle(const glm::dvec3& p, const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
-    const glm::dvec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return {a, 1, 0, 0};
-    const glm::dvec3 bp = p - b;
-    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return {b, 0, 1, 0};
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) {
-        const double v = d1 / (d1 - d3);
-        return {a + v * ab, 1 - v, v, 0};
-    }
-    const glm::dvec3 cp = p - c;
-    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return {c, 0, 0, 1};
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) {
-        const double w = d2 / (d2 - d6);
-        return {a + w * ac, 1 - w, 0, w};
-    }
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-        const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
-        return {b + w * (c - b), 0, 1 - w, w};
-    }
-    const double denom = 1 / (va + vb + vc);
-    const double v = vb * denom, w = vc * denom;
-    return {a + ab * v + ac * w, 1 - v - w, v, w};
-}
+// The parity test's ray: off-axis, so that it meets no edge of the (axis-aligned) asset.
+glm::dvec3 parity_ray() { return glm::normalize(glm::dvec3(0.131, 0.217, 0.967)); }
 
 glm::dvec3 in_frame(const Frame& f, const glm::dvec3& d) { return {glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z)}; }
 glm::dvec3 from_frame(const Frame& f, const glm::dvec3& q) { return q.x * f.x + q.y * f.y + q.z * f.z; }
@@ -222,21 +192,51 @@ double signed_distance_to_parts(const MouthParts& parts,
     // closed surface, so an odd count is inside, whatever the triangles' orientation)
     double best = std::numeric_limits<double>::infinity();
     int crossings = 0;
-    const glm::dvec3 dir = glm::normalize(glm::dvec3(0.131, 0.217, 0.967));  // off-axis: no edge hits
+    const glm::dvec3 dir = parity_ray();
     for (const auto& t : parts.triangles) {
         if (parts.kind[static_cast<std::size_t>(t[0])] != kind) continue;
         const glm::dvec3 &a = posed[static_cast<std::size_t>(t[0])], &b = posed[static_cast<std::size_t>(t[1])],
                          &c = posed[static_cast<std::size_t>(t[2])];
-        best = std::min(best, glm::length(p - closest_on_triangle(p, a, b, c).point));
+        best = std::min(best, glm::length(p - detail::closest_on_triangle(p, a, b, c)));
         if (ray_triangle(p, dir, a, b, c) > 0) ++crossings;
     }
     return crossings % 2 == 1 ? -best : best;
 }
 
-Clearance lip_clearance(const MouthParts& parts,
-                        const std::vector<glm::dvec3>& posed_parts,
-                        const Rig& rig,
-                        const std::vector<glm::dvec3>& posed_face) {
+namespace {
+
+// The upper and the lower teeth of posed parts as two trees of triangles (signed_distance_to_parts
+// for each kind: the same answer), refitted when the parts move.
+class TeethTrees {
+public:
+    void update(const MouthParts& parts, const std::vector<glm::dvec3>& posed) {
+        std::array<std::vector<detail::TriangleBvh::Triangle>, 2> teeth;
+        for (const auto& t : parts.triangles) {
+            const PartKind k = parts.kind[static_cast<std::size_t>(t[0])];
+            if (!is_teeth(k)) continue;
+            teeth[k == PartKind::UpperTeeth ? 0 : 1].push_back({posed[static_cast<std::size_t>(t[0])],
+                                                                posed[static_cast<std::size_t>(t[1])],
+                                                                posed[static_cast<std::size_t>(t[2])]});
+        }
+        for (std::size_t k = 0; k < 2; ++k) {
+            if (trees_[k]) trees_[k]->update(std::move(teeth[k]));
+            else trees_[k].emplace(std::move(teeth[k]), parity_ray());
+        }
+    }
+    double signed_distance(std::size_t k, const glm::dvec3& p) const {
+        const double best = trees_[k]->nearest_distance(p);
+        return trees_[k]->crossings(p) % 2 == 1 ? -best : best;
+    }
+
+private:
+    std::array<std::optional<detail::TriangleBvh>, 2> trees_;
+};
+
+Clearance clearance_of(const MouthParts& parts,
+                       const std::vector<glm::dvec3>& posed_parts,
+                       const TeethTrees& trees,
+                       const Rig& rig,
+                       const std::vector<glm::dvec3>& posed_face) {
     // the teeth's bounding box: a face vertex outside it by more than the clearance is clear
     glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
     for (std::size_t i = 0; i < posed_parts.size(); ++i)
@@ -254,12 +254,23 @@ Clearance lip_clearance(const MouthParts& parts,
         const glm::dvec3& p = posed_face[v];
         if (glm::length(p - rig.orbicularis.centre) > radius) continue;
         if (glm::any(glm::lessThan(p, lo)) || glm::any(glm::greaterThan(p, hi))) continue;
-        for (const PartKind k : {PartKind::UpperTeeth, PartKind::LowerTeeth}) {
-            const double d = signed_distance_to_parts(parts, posed_parts, k, p);
+        for (std::size_t k = 0; k < 2; ++k) {  // upper, lower
+            const double d = trees.signed_distance(k, p);
             if (d < c.mm) c = {d, static_cast<int>(v)};
         }
     }
     return c;
+}
+
+}  // namespace
+
+Clearance lip_clearance(const MouthParts& parts,
+                        const std::vector<glm::dvec3>& posed_parts,
+                        const Rig& rig,
+                        const std::vector<glm::dvec3>& posed_face) {
+    TeethTrees trees;
+    trees.update(parts, posed_parts);
+    return clearance_of(parts, posed_parts, trees, rig, posed_face);
 }
 
 std::vector<glm::dvec3> pose_mouth_parts(const MouthParts& parts,
@@ -348,10 +359,14 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
     checks[1][kJawId] = rig.clamp(kJawId)[0];
     std::vector<std::vector<glm::dvec3>> faces;
     for (const auto& a : checks) faces.push_back(deformer.pose(a));
+    std::vector<TeethTrees> trees(checks.size());  // built once, refitted as the teeth move
     auto clearance = [&] {
         double worst = std::numeric_limits<double>::infinity();
-        for (std::size_t k = 0; k < checks.size(); ++k)
-            worst = std::min(worst, lip_clearance(parts, pose_mouth_parts(parts, deformer, checks[k], {}), rig, faces[k]).mm);
+        for (std::size_t k = 0; k < checks.size(); ++k) {
+            const auto posed = pose_mouth_parts(parts, deformer, checks[k], {});
+            trees[k].update(parts, posed);
+            worst = std::min(worst, clearance_of(parts, posed, trees[k], rig, faces[k]).mm);
+        }
         return worst;
     };
     move_mouth(kMaxForwardFraction * s * fr.z);
@@ -374,11 +389,8 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
     {
         const double depth = kGumDepthFraction * s;
         const double radius = kCheckRadiusFraction * s;
-        struct Tri {
-            glm::dvec3 a, b, c;
-            bool skin;
-        };
-        std::vector<Tri> tris;
+        std::vector<detail::TriangleBvh::Triangle> tris;
+        std::vector<bool> skin;
         for (const auto& t : triangulate(rest)) {
             bool near = false, any_lip = false, all_face = true;
             for (const int v : t) {
@@ -389,17 +401,15 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
             }
             if (!near || !all_face) continue;
             tris.push_back({rest.positions[static_cast<std::size_t>(t[0])], rest.positions[static_cast<std::size_t>(t[1])],
-                            rest.positions[static_cast<std::size_t>(t[2])], !any_lip});
+                            rest.positions[static_cast<std::size_t>(t[2])]});
+            skin.push_back(!any_lip);
         }
+        const detail::TriangleBvh tree(std::move(tris), fr.z);  // the nearest straight ahead, as a loop over all
         for (std::size_t i = 0; i < parts.rest.size(); ++i) {
             if (parts.kind[i] != PartKind::UpperGum && parts.kind[i] != PartKind::LowerMouth) continue;
-            const glm::dvec3 o = parts.rest[i];
-            double nearest = std::numeric_limits<double>::infinity();
-            bool skin = false;
-            for (const auto& t : tris)
-                if (const double along = ray_triangle(o, fr.z, t.a, t.b, t.c); along > 0 && along < nearest)
-                    nearest = along, skin = t.skin;
-            if (skin && nearest < depth) parts.rest[i] -= (depth - nearest) * fr.z;
+            const auto hit = tree.first_hit(parts.rest[i]);
+            if (hit.index >= 0 && skin[static_cast<std::size_t>(hit.index)] && hit.along < depth)
+                parts.rest[i] -= (depth - hit.along) * fr.z;
         }
     }
     parts.upper_incisor_edge = incisor_edge(parts.rest, parts.kind, PartKind::UpperTeeth, fr, T(62), half_width);
@@ -409,6 +419,9 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
     std::vector<glm::dvec3> lower_teeth;
     for (std::size_t i = 0; i < parts.rest.size(); ++i)
         if (parts.kind[i] == PartKind::LowerTeeth) lower_teeth.push_back(in_frame(fr, parts.rest[i]));
+    // sorted by x: the search goes out from q.x both ways and stops where |dx| alone exceeds the
+    // nearest so far (hypot >= |dx|, and q.x - t.x is monotone in t.x): the loop's minimum
+    std::sort(lower_teeth.begin(), lower_teeth.end(), [](const glm::dvec3& l, const glm::dvec3& r) { return l.x < r.x; });
     std::vector<double> body(parts.rest.size(), 0.0);
     double tip_z = -std::numeric_limits<double>::infinity(), back_z = std::numeric_limits<double>::infinity();
     const glm::dvec3 mid = in_frame(fr, T(62));
@@ -416,7 +429,11 @@ MouthParts place_mouth_parts(const Rig& rig, const Mesh& rest, const PartsAsset&
         if (parts.kind[i] != PartKind::LowerMouth) continue;
         const glm::dvec3 q = in_frame(fr, parts.rest[i]);
         double d = std::numeric_limits<double>::infinity();
-        for (const auto& t : lower_teeth) d = std::min(d, std::hypot(q.x - t.x, q.z - t.z));
+        const auto from = std::lower_bound(lower_teeth.begin(), lower_teeth.end(), q.x,
+                                           [](const glm::dvec3& t, double x) { return t.x < x; });
+        for (auto t = from; t != lower_teeth.end() && t->x - q.x <= d; ++t) d = std::min(d, std::hypot(q.x - t->x, q.z - t->z));
+        for (auto t = from; t != lower_teeth.begin() && q.x - (t - 1)->x <= d; --t)
+            d = std::min(d, std::hypot(q.x - (t - 1)->x, q.z - (t - 1)->z));
         body[i] = smoothstep(kTongueInner * s, kTongueOuter * s, d);
         if (body[i] < 0.5) continue;
         back_z = std::min(back_z, q.z);

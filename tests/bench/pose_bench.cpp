@@ -1,5 +1,7 @@
 // Posing speed: all 25 muscles and the jaw active, on both bundled faces and on the MediaPipe
-// face subdivided to about 100,000 vertices. Run: build/tests/bench/bench_pose
+// face subdivided to about 100,000 vertices; and placing the mouth parts (teeth, gums, tongue,
+// eyes: rig/mouth_parts.h) on each bundled face, what every command drawing them pays once.
+// Run: build/tests/bench/bench_pose
 
 #include <benchmark/benchmark.h>
 
@@ -7,6 +9,7 @@
 
 #include "rig/deform.h"
 #include "rig/landmarks.h"
+#include "rig/mouth_parts.h"
 #include "rig/place.h"
 
 namespace {
@@ -66,9 +69,35 @@ void BM_PoseSubdivided100k(benchmark::State& state) {
     run(state, *b);
 }
 
+void place_parts(benchmark::State& state, const Bench& b) {
+    static const auto asset = rig::read_parts_asset(
+        rig::bundled_parts_asset(ORIS_SAMPLES_DIR), rig::parse_unit("cm"));
+    for (auto _ : state) {
+        auto parts = rig::place_mouth_parts(b.placed.rig, b.placed.mesh, asset);
+        benchmark::DoNotOptimize(parts.rest.data());
+    }
+    state.counters["face_vertices"] = static_cast<double>(b.placed.mesh.vertex_count());
+    state.counters["part_triangles"] = static_cast<double>(asset.triangles.size());
+}
+void BM_PlaceMouthPartsMediaPipe(benchmark::State& state) {
+    static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 0);
+    place_parts(state, *b);
+}
+void BM_PlaceMouthPartsMakeHuman(benchmark::State& state) {
+    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
+    place_parts(state, *b);
+}
+void BM_PlaceMouthPartsIct(benchmark::State& state) {
+    static auto b = make("ict", "ict_face_only.obj", "cm", "", 0);
+    place_parts(state, *b);
+}
+
 BENCHMARK(BM_PoseMediaPipe)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseMakeHuman)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseSubdivided100k)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PlaceMouthPartsMediaPipe)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaceMouthPartsMakeHuman)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlaceMouthPartsIct)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -8,12 +8,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <limits>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "library/posture.h"
 #include "library/starter.h"
 #include "library/tongue.h"
+#include "rig/detail/triangle_bvh.h"
 #include "rig/eyelids.h"
 #include "rig/mouth_parts.h"
 #include "support/faces.h"
@@ -75,6 +78,86 @@ TEST(MouthParts, AssetHasEveryPartAndTheLandmarks) {
     for (int k = 0; k < rig::kPartKindCount; ++k) EXPECT_GT(count[static_cast<std::size_t>(k)], 100) << k;
     // the ICT face is life-size: outer eye corners ~ 90-100 mm apart
     EXPECT_NEAR(glm::length(asset.landmarks[36] - asset.landmarks[45]), 95.0, 10.0);
+}
+
+// Placement asks a tree of triangles (rig/detail/triangle_bvh.h) for the teeth's signed distance
+// and the skin in front of the gums: its answers are the loops' over every triangle, to the bit
+// (no tolerance), at rest, with the jaw open, after a refit to moved triangles, and from points
+// on both sides of the surfaces.
+TEST(MouthParts, TheTriangleTreeAnswersExactlyAsTheLoopOverEveryTriangle) {
+    using Tree = rig::detail::TriangleBvh;
+    const glm::dvec3 parity = glm::normalize(glm::dvec3(0.131, 0.217, 0.967));
+    int compared = 0, inside = 0;
+    for (const auto& name : test::rig_face_names()) {
+        SCOPED_TRACE(name);
+        const auto& p = placed(name);
+        const auto& rig = p.face->rig();
+        const int aa = code("aa");
+        const Activations open = posture(p.starter, rig, aa, EmotionTrack{}, 1.0);
+        const auto at_rest = rig::pose_mouth_parts(p.parts, *p.face->deformer, {}, {});
+        const auto jaw_open = rig::pose_mouth_parts(p.parts, *p.face->deformer, open, tongue_posture(aa));
+        const auto face_open = pose_face(p, aa);
+        for (const rig::PartKind kind : {rig::PartKind::UpperTeeth, rig::PartKind::LowerTeeth}) {
+            auto triangles_of = [&](const std::vector<glm::dvec3>& posed) {
+                std::vector<Tree::Triangle> out;
+                for (const auto& t : p.parts.triangles)
+                    if (p.parts.kind[static_cast<std::size_t>(t[0])] == kind)
+                        out.push_back({posed[static_cast<std::size_t>(t[0])], posed[static_cast<std::size_t>(t[1])],
+                                       posed[static_cast<std::size_t>(t[2])]});
+                return out;
+            };
+            Tree tree(triangles_of(at_rest), parity);
+            for (const auto* posed : {&at_rest, &jaw_open}) {
+                const auto tris = triangles_of(*posed);
+                if (posed != &at_rest) tree.update(tris);
+                // lip and skin vertices near the mouth, and the teeth's own vertices pushed in and out
+                std::vector<glm::dvec3> points;
+                const auto& face = posed == &at_rest ? p.face->mesh().positions : face_open;
+                for (std::size_t v = 0; v < face.size(); v += 11)
+                    if (glm::length(face[v] - rig.orbicularis.centre) < 0.6 * rig.face_scale_mm) points.push_back(face[v]);
+                for (std::size_t k = 0; k < posed->size(); k += 23)
+                    if (p.parts.kind[k] == kind)
+                        for (const double out : {-0.3, 0.3}) points.push_back((*posed)[k] + out * parity + 0.1 * rig.frame.y);
+                for (const auto& q : points) {
+                    double nearest = std::numeric_limits<double>::infinity();
+                    int crossings = 0;
+                    for (const auto& t : tris) {
+                        nearest = std::min(nearest, glm::length(q - rig::detail::closest_on_triangle(q, t[0], t[1], t[2])));
+                        if (rig::ray_triangle(q, parity, t[0], t[1], t[2]) > 0) ++crossings;
+                    }
+                    ASSERT_EQ(tree.nearest_distance(q), nearest);
+                    ASSERT_EQ(tree.crossings(q), crossings);
+                    ASSERT_EQ(rig::signed_distance_to_parts(p.parts, *posed, kind, q), crossings % 2 ? -nearest : nearest);
+                    inside += crossings % 2;
+                    ++compared;
+                }
+            }
+        }
+        // the first skin or lip triangle straight ahead of each gum vertex
+        std::vector<Tree::Triangle> skin;
+        for (const auto& t : rig::triangulate(p.face->mesh()))
+            if (glm::length(face_open[static_cast<std::size_t>(t[0])] - rig.orbicularis.centre) < rig.face_scale_mm)
+                skin.push_back({face_open[static_cast<std::size_t>(t[0])], face_open[static_cast<std::size_t>(t[1])],
+                                face_open[static_cast<std::size_t>(t[2])]});
+        const Tree ahead(skin, rig.frame.z);
+        int hits = 0;
+        for (std::size_t k = 0; k < jaw_open.size(); k += 5) {
+            if (p.parts.kind[k] != rig::PartKind::UpperGum && p.parts.kind[k] != rig::PartKind::LowerMouth) continue;
+            Tree::Hit want{std::numeric_limits<double>::infinity(), -1};
+            for (std::size_t i = 0; i < skin.size(); ++i)
+                if (const double along = rig::ray_triangle(jaw_open[k], rig.frame.z, skin[i][0], skin[i][1], skin[i][2]);
+                    along > 0 && along < want.along)
+                    want = {along, static_cast<int>(i)};
+            const auto got = ahead.first_hit(jaw_open[k]);
+            ASSERT_EQ(got.index, want.index) << "part vertex " << k;
+            ASSERT_EQ(got.along, want.along) << "part vertex " << k;
+            hits += want.index >= 0;
+        }
+        EXPECT_GT(hits, 50) << "gum vertices with skin ahead";
+    }
+    std::cout << compared << " points compared, " << inside << " inside a tooth\n";
+    EXPECT_GT(compared, 1000);
+    EXPECT_GT(inside, 50) << "points inside a tooth";
 }
 
 TEST(MouthParts, LowerTeethFollowTheJawExactly) {

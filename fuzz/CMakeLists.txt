@@ -1,10 +1,13 @@
 # The readers every fuzz target drives (fuzz/readers.h), shared with the fuzz regression test
-# (tests/fuzz_regression_test.cpp). The MPEG program-stream walker and the --set parser are
-# compiled in from capture/ and cli/ so fuzzing needs neither OpenCV/dlib nor the program.
+# (tests/fuzz_regression_test.cpp). The MPEG program-stream walker, the --set parser and the
+# author module's clip manifest and shape map are compiled in from capture/, cli/ and author/ so
+# fuzzing needs neither OpenCV/dlib, render, media nor the program.
 add_library(oris_fuzz_readers STATIC
   readers.cpp
   ${PROJECT_SOURCE_DIR}/capture/detail/mpeg_ps.cpp
-  ${PROJECT_SOURCE_DIR}/cli/common.cpp)
+  ${PROJECT_SOURCE_DIR}/cli/common.cpp
+  ${PROJECT_SOURCE_DIR}/author/manifest.cpp
+  ${PROJECT_SOURCE_DIR}/author/shape_map.cpp)
 target_link_libraries(oris_fuzz_readers
   PUBLIC oris::rig oris::trackio oris::speech oris::fit oris::library oris::gltf CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE oris_warnings)
@@ -18,7 +21,7 @@ if(ORIS_FUZZ)
     mesh_obj mesh_ply mesh_off mesh_stl rig landmarks library targets lip_track_json
     activation_track emotion_track transcript_lab transcript_textgrid transcript_mfa
     transcript_rhubarb_tsv transcript_rhubarb_json transcript_align transcript_tsv mpeg_ps lip_line dictionary glb audio
-    set_option emotion_option)
+    set_option emotion_option manifest shape_map)
   add_custom_target(oris_fuzzers)
   foreach(reader IN LISTS ORIS_FUZZ_READERS)
     add_executable(fuzz_${reader} fuzz_main.cpp)

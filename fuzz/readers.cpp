@@ -7,6 +7,10 @@
 #include <iterator>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
+#include "author/manifest.h"
+#include "author/shape_map.h"
 #include "capture/detail/mpeg_ps.h"
 #include "cli/common.h"
 #include "fit/activation_track_io.h"
@@ -39,7 +43,8 @@ std::string mesh(const fs::path& p) {
     return p.string();
 }
 
-// The bundled MediaPipe rig, which --set names are checked against.
+// The bundled MediaPipe rig, which --set names and the shape map's contractions are checked
+// against.
 const rig::Rig& sample_rig() {
     static const rig::Rig r = rig::read_rig(fs::path(ORIS_SAMPLES_DIR) / "mediapipe" / "rig.json");
     return r;
@@ -50,6 +55,17 @@ std::string transcript(const fs::path& p) {
     speech::TranscriptOptions o;
     o.format = F;
     (void)speech::read_transcript(p, o);
+    return p.string();
+}
+
+// The manifest's clips go on into JSON outputs (the targets' and library's sources, the build
+// report): what the reader accepts must be writable there.
+std::string manifest(const fs::path& p) {
+    for (const auto& c : author::read_manifest(p)) {
+        nlohmann::json j = {c.video.string(), c.transcript ? c.transcript->string() : "", c.text.value_or(""),
+                            c.talker};
+        (void)j.dump();
+    }
     return p.string();
 }
 
@@ -88,6 +104,9 @@ constexpr Reader kReaders[] = {
      [](const fs::path& p) { (void)speech::PronouncingDictionary::read(p); return p.string(); }},
     {"glb", ".glb", [](const fs::path& p) { (void)gltf::read_glb_summary(p); return p.string(); }},
     {"audio", ".wav", [](const fs::path& p) { (void)speech::decode_audio(p); return p.string(); }},
+    {"manifest", ".tsv", manifest},
+    {"shape_map", ".json",
+     [](const fs::path& p) { (void)author::read_shape_map(p, sample_rig()); return p.string(); }},
     {"set_option", ".txt",
      [](const fs::path& p) {
          (void)cli::parse_set(contents(p), sample_rig());
@@ -115,7 +134,7 @@ const Reader* find_reader(std::string_view name) {
 void warm_up(const Reader& reader) {
     if (reader.name.starts_with("transcript_") || reader.name == "dictionary")
         (void)speech::PronouncingDictionary::cmu();
-    if (reader.name == "set_option") (void)sample_rig();
+    if (reader.name == "set_option" || reader.name == "shape_map") (void)sample_rig();
 }
 
 Outcome feed(const Reader& reader, const fs::path& path) {

@@ -8,6 +8,7 @@
 
 #include "rig/vocab/errors.h"
 #include "rig/vocab/text.h"
+#include "rig/vocab/utf8.h"
 
 namespace oris::author {
 
@@ -29,6 +30,17 @@ std::vector<ClipSpec> read_manifest(const std::filesystem::path& path) {
             throw InvalidInput(path.string() + ":" + std::to_string(number) + ": the first field (the video) is empty");
         }
         if (number == 1 && f[0] == "video") return;  // a header
+        static constexpr const char* kField[] = {"video", "transcript", "text", "talker"};
+        for (std::size_t i = 0; i < f.size() && i < 4; ++i) {
+            // each field goes on into JSON outputs (the library's sources, the build report) and
+            // the paths to the file system
+            if (!is_utf8(f[i]))
+                throw InvalidInput(path.string() + ":" + std::to_string(number) + ": field " + std::to_string(i + 1) +
+                                   " (" + kField[i] + ") is not UTF-8 text");
+            if (f[i].find('\0') != std::string::npos)
+                throw InvalidInput(path.string() + ":" + std::to_string(number) + ": field " + std::to_string(i + 1) +
+                                   " (" + kField[i] + ") holds a NUL byte");
+        }
         if (f.size() > 4)
             throw InvalidInput(path.string() + ":" + std::to_string(number) + ": " + std::to_string(f.size()) +
                                " fields (expected video, transcript, text, talker; tab-separated)");

@@ -83,6 +83,29 @@ TEST(CorpusBuild, ManifestFieldsAndErrors) {
     }
 }
 
+// Each field goes on into JSON outputs and paths: one that is not UTF-8 (a Latin-1 name) or holds
+// a NUL byte is refused naming the file, line and field (fuzz_manifest; the input kept in
+// tests/data/fuzz/manifest/).
+TEST(CorpusBuild, ManifestRefusesAFieldThatIsNotUtf8OrHoldsANul) {
+    const auto d = scratch();
+    const std::pair<std::string, std::string> cases[] = {
+        {"video\n# Jos\xe9 in the comment is skipped\na.mpg\t-\tbin blue\tJos\xe9\n", ":3: field 4 (talker) is not UTF-8"},
+        {"a.mpg\tb\xff.align\n", ":1: field 2 (transcript) is not UTF-8"},
+        {std::string("a.mpg\0b.mpg\n", 12), ":1: field 1 (video) holds a NUL byte"},
+    };
+    for (const auto& [text, want] : cases) {
+        {
+            std::ofstream(d / "clips.tsv", std::ios::binary) << text;
+        }
+        try {
+            (void)read_manifest(d / "clips.tsv");
+            ADD_FAILURE() << "accepted " << want;
+        } catch (const InvalidInput& e) {
+            EXPECT_NE(std::string(e.what()).find((d / "clips.tsv").string() + want), std::string::npos) << e.what();
+        }
+    }
+}
+
 class CorpusBuildOnFace : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(CorpusBuildOnFace, TwoClipsReachTheirPooledTargetsAndJobsDoNotChangeTheLibrary) {

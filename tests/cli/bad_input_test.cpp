@@ -285,6 +285,26 @@ std::vector<Case> cases() {
     capture("GRID clip cut at 100 kB", file("cut.mpg", slurp(kData / "capture" / "swwp2s.mpg").substr(0, 100000)));
     capture("pack header only", file("pack.mpg", std::string("\x00\x00\x01\xba\x44\x00\x04\x00\x04\x01\x01\x89\xc3\xf8", 14)));
 
+    // the clip manifest of oris build / eval resynth, and the shape map of oris rig calibrate
+    auto build = [&](const std::string& what, const std::string& f) {
+        c.push_back({"clip manifest", what, "build --rig " + kRig + " --manifest " + f + " -o " + out + ".json", f});
+    };
+    build("a talker that is not UTF-8 (Latin-1)", file("clips_latin1.tsv", "a.mpg\t-\tbin blue\tJos\xe9\n"));
+    build("five fields", file("clips_five.tsv", "a.mpg\t-\tbin blue\ts1\textra\n"));
+    build("a header and no clip", file("clips_header.tsv", "video\ttranscript\ttext\ttalker\n"));
+    auto calibrate = [&](const std::string& what, const std::string& f) {
+        c.push_back({"shape map", what,
+                     "rig calibrate --rig " + kRig + " --shapes " + work().string() + " --map " + f + " -o " + out + ".json",
+                     f});
+    };
+    calibrate("an unknown muscle",
+              file("map_muscle.json", R"({"format": "oris-shape-map", "version": 1, "shapes": {"jawOpen": {"jw": 1}}})"));
+    calibrate("a contraction outside the clamp range",
+              file("map_range.json", R"({"format": "oris-shape-map", "version": 1, "shapes": {"jawOpen": {"jaw": 3}}})"));
+    calibrate("an actuator named twice",
+              file("map_twice.json",
+                   R"({"format": "oris-shape-map", "version": 1, "shapes": {"x": {"risorius": 1, "risorius_l": "free"}}})"));
+
     // usage errors: exit 2, naming the option
     c.push_back({"--limit", "unknown limit name", "--limit no-such=3 measure --rig " + kRig, "--limit", 2});
     c.push_back({"--width", "3 pixels", "pose --rig " + kRig + " -o " + out + ".png --width 3", "--width", 2});

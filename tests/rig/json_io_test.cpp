@@ -9,11 +9,13 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rig/vocab/json_io.h"
 #include "rig/vocab/text.h"
+#include "rig/vocab/utf8.h"
 #include "support/message_of.h"
 
 namespace oris {
@@ -76,6 +78,20 @@ TEST(Text, LowerExtension) {
     EXPECT_EQ(lower_extension("clip.MP4"), ".mp4");
     EXPECT_EQ(lower_extension("/a.b/track"), "");
     EXPECT_EQ(to_lower_ascii("AH0 Sil"), "ah0 sil");
+}
+
+TEST(Text, Utf8IsWhatJsonCanHold) {
+    for (const std::string& ok : std::vector<std::string>{"", "s1", "Jos\xc3\xa9", "\xe2\x82\xac", "\xf0\x9f\x98\x80", "\xf4\x8f\xbf\xbf",
+                                 std::string("a\0b", 3)}) {
+        EXPECT_TRUE(is_utf8(ok)) << ok;
+        EXPECT_NO_THROW((void)nlohmann::json(ok).dump()) << ok;
+    }
+    // Latin-1, a lone continuation, overlong, a surrogate, past U+10FFFF, cut short
+    for (const std::string& bad : std::vector<std::string>{"Jos\xe9", "\x80", "\xc0\xaf", "\xe0\x80\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80",
+                                  "\xf5\x80\x80\x80", "\xe2\x82", "\xf0\x9f\x98"}) {
+        EXPECT_FALSE(is_utf8(bad)) << bad;
+        EXPECT_THROW((void)nlohmann::json(bad).dump(), nlohmann::json::type_error) << bad;
+    }
 }
 
 }  // namespace

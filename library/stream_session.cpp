@@ -6,6 +6,7 @@
 
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
 
 namespace oris::library {
@@ -70,6 +71,13 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
     if (t < last_t_)
         throw InvalidInput(at + ": t = " + general(t, 9) + " s before the previous event's " +
                            general(last_t_, 9) + " s (events come in time order)");
+    // An event that would make the animation longer than the frame limit is refused here, on its
+    // own line, rather than when the frames are counted at the end.
+    auto within_limit = [&](double until, const char* what) {
+        check_limit(Limit::VideoFrames, until * fps_,
+                    at + ": " + what + " = " + general(until, 9) + " s at " + fixed(fps_, 2) + " fps: frames");
+    };
+    within_limit(t, "t");
     const int kinds = static_cast<int>(j.contains("phone")) + static_cast<int>(j.contains("viseme")) +
                       static_cast<int>(j.contains("emotion")) + static_cast<int>(j.contains("weights"));
     const bool is_end = j.contains("end") && j["end"].is_boolean();
@@ -106,6 +114,7 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
                 if (d < 0) throw InvalidInput("\"duration\" is negative");
                 end = t + d;
             }
+            if (end) within_limit(*end, "the phone's end");
             if (end)
                 animator_.push_phone(t, *end, code);
             else

@@ -192,6 +192,14 @@ TEST(OrisStream, BadEventsNameTheLine) {
     EXPECT_NE(emotion.err.find("glee"), std::string::npos) << emotion.err;
     const auto weight = stream("{\"t\": 0.5, \"weights\": {\"viseme_aa\": 1.5}}\n");
     EXPECT_NE(weight.err.find("outside [0, 1]"), std::string::npos) << weight.err;
+    // an event past the frame limit (video-frames) is refused on its own line, not at the end
+    const auto far = stream("{\"t\": 0, \"phone\": \"sil\"}\n{\"t\": 1e8, \"phone\": \"aa\"}\n");
+    EXPECT_EQ(far.code, 1);
+    EXPECT_NE(far.err.find("stdin:2: t = 100000000 s"), std::string::npos) << far.err;
+    EXPECT_NE(far.err.find("video-frames"), std::string::npos) << far.err;
+    const auto long_phone = stream("{\"t\": 0, \"phone\": \"aa\", \"duration\": 1e8}\n");
+    EXPECT_EQ(long_phone.code, 1);
+    EXPECT_NE(long_phone.err.find("stdin:1: the phone's end"), std::string::npos) << long_phone.err;
     const auto names = stream("", "--names arkit");
     EXPECT_EQ(names.code, 1);
     EXPECT_NE(names.err.find("dectalk or oculus"), std::string::npos) << names.err;

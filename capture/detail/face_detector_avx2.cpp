@@ -69,10 +69,16 @@
 
 #include "capture/detail/face_detector.h"
 
+// clang (the sanitizer build) knows neither pragma: there the file is built for the baseline
+// instruction set, the same code, only slower.
+#if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#endif
 #define dlib oris_dlib_avx2
 #define ORIS_DETECTOR_MAKER make_detector_avx2
 #define ORIS_DETECTOR_BUILD "avx2"
 #include "capture/detail/face_detector_impl.inc"
+#if !defined(__clang__)
 #pragma GCC pop_options
+#endif

@@ -12,8 +12,14 @@
 
 #include "capture/detail/shape_model.h"
 
+// clang (the sanitizer build) knows neither pragma: there the file is built for the baseline
+// instruction set, the same code, only slower.
+#if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
+#endif
 #define ORIS_KERNEL_NAME run_cascade_avx2
 #include "capture/detail/landmark_kernel.inc"
+#if !defined(__clang__)
 #pragma GCC pop_options
+#endif

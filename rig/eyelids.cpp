@@ -96,13 +96,44 @@ Line make_line(std::vector<glm::dvec3> pts) {
     return {std::move(pts), monotone_slopes(x, y), monotone_slopes(x, z)};
 }
 
-// The eye's widest opening: the largest height of the upper lid line over the lower one at the
-// upper line's points.
-double widest_opening(const Line& upper, const Line& lower) {
-    double widest = 0;
-    for (const auto& q : upper.p)
-        if (const auto lq = lower.at(q.x)) widest = std::max(widest, q.y - lq->y);
-    return widest;
+glm::dvec3 in_frame(const Frame& f, const glm::dvec3& p) {
+    const glm::dvec3 d = p - f.origin;
+    return {glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z)};
+}
+
+// One eye's lid lines in frame coordinates, from its landmarks (`point(i)`: landmark i in frame
+// coordinates), what the lid and hold fields share.
+struct EyeLines {
+    glm::dvec3 outer, inner;  // the corners
+    Line upper, lower;
+    double front;   // nothing behind this depth moves (the back of the head)
+    double widest;  // the largest height of the upper line over the lower one at its points
+};
+
+template <class Point>
+EyeLines eye_lines(const Eye& e, const Point& point, double s) {
+    EyeLines eye{point(e.outer), point(e.inner), {}, {}, 0, 0};
+    eye.upper = make_line({eye.outer, point(e.upper_outer), point(e.upper_inner), eye.inner});
+    eye.lower = make_line({eye.outer, point(e.lower_outer), point(e.lower_inner), eye.inner});
+    eye.front = std::min(eye.outer.z, eye.inner.z) - kDepthFraction * s;
+    for (const auto& q : eye.upper.p)
+        if (const auto lq = eye.lower.at(q.x)) eye.widest = std::max(eye.widest, q.y - lq->y);
+    return eye;
+}
+
+// The upper lid's band, for a vertex `h` above the upper line (kMarginToleranceFraction below it
+// still counts as the margin): 1 at the margin falling to 0 at the crease, kUpperLidHeightFraction
+// above it; nothing off the band.
+std::optional<double> upper_lid_weight(double h, double s) {
+    const double upper_height = kUpperLidHeightFraction * s;
+    if (h < -kMarginToleranceFraction * s || h >= upper_height) return std::nullopt;
+    return 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));
+}
+
+// How open the eye is at the lid points u over l, as a share of `full` times its widest opening,
+// clamped to [0, 1]: 0 at the corners.
+double opening_share(const EyeLines& eye, const glm::dvec3& u, const glm::dvec3& l, double full) {
+    return eye.widest > 0 ? std::clamp((u.y - l.y) / (full * eye.widest), 0.0, 1.0) : 0.0;
 }
 
 }  // namespace
@@ -113,31 +144,19 @@ std::vector<double> upper_lid_hold(const Rig& rig, const std::vector<glm::dvec3>
         const int v = rig.landmarks[i];
         if (v < 0 || static_cast<std::size_t>(v) >= rest.size()) return hold;  // no eyes: nothing held
     }
-    const Frame& f = rig.frame;
     const double s = rig.face_scale_mm;
-    auto to_frame = [&](const glm::dvec3& p) {
-        const glm::dvec3 d = p - f.origin;
-        return glm::dvec3(glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z));
-    };
-    auto point = [&](int i) { return to_frame(rest[static_cast<std::size_t>(rig.landmarks[i])]); };
+    auto point = [&](int i) { return in_frame(rig.frame, rest[static_cast<std::size_t>(rig.landmarks[i])]); };
     auto region = [&](std::size_t v) { return v < rig.labels.region.size() ? rig.labels.region[v] : 0; };
-    const double upper_height = kUpperLidHeightFraction * s, tolerance = kMarginToleranceFraction * s;
     for (const Eye& e : kEyes) {
-        const glm::dvec3 outer = point(e.outer), inner = point(e.inner);
-        const Line upper = make_line({outer, point(e.upper_outer), point(e.upper_inner), inner});
-        const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
-        const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
-        const double widest = widest_opening(upper, lower);
+        const EyeLines eye = eye_lines(e, point, s);
         for (std::size_t v = 0; v < rest.size(); ++v) {
             if (region(v) != 0 && region(v) != 3) continue;
-            const glm::dvec3 p = to_frame(rest[v]);
-            if (p.z < front) continue;
-            const auto u = upper.at(p.x), l = lower.at(p.x);
+            const glm::dvec3 p = in_frame(rig.frame, rest[v]);
+            if (p.z < eye.front) continue;
+            const auto u = eye.upper.at(p.x), l = eye.lower.at(p.x);
             if (!u || !l) continue;
-            const double h = p.y - u->y;
-            if (h < -tolerance || h >= upper_height) continue;
-            const double taper = widest > 0 ? std::clamp((u->y - l->y) / (kHoldFullOpening * widest), 0.0, 1.0) : 0.0;
-            hold[v] = std::min(hold[v], 1.0 - taper * (1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0))));
+            if (const auto w = upper_lid_weight(p.y - u->y, s))
+                hold[v] = std::min(hold[v], 1.0 - opening_share(eye, *u, *l, kHoldFullOpening) * *w);
         }
     }
     return hold;
@@ -153,10 +172,7 @@ double clamp_eye(int channel, double c) {
 Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const MouthParts* parts) {
     const Frame& f = rig.frame;
     const double s = rig.face_scale_mm;
-    auto to_frame = [&](const glm::dvec3& p) {
-        const glm::dvec3 d = p - f.origin;
-        return glm::dvec3(glm::dot(d, f.x), glm::dot(d, f.y), glm::dot(d, f.z));
-    };
+    auto to_frame = [&](const glm::dvec3& p) { return in_frame(f, p); };
     auto to_mesh = [&](const glm::dvec3& d) { return d.x * f.x + d.y * f.y + d.z * f.z; };
     auto point = [&](int i) {
         const int v = rig.landmarks[i];
@@ -181,33 +197,28 @@ Eyelids make_eyelids(const Rig& rig, const std::vector<glm::dvec3>& rest, const 
     };
 
     Eyelids lids;
-    const double upper_height = kUpperLidHeightFraction * s, tolerance = kMarginToleranceFraction * s;
+    const double tolerance = kMarginToleranceFraction * s;
     const double radius = kCheekRadiusFraction * s;
     for (const Eye& e : kEyes) {
-        const glm::dvec3 outer = point(e.outer), inner = point(e.inner);
-        const Line upper = make_line({outer, point(e.upper_outer), point(e.upper_inner), inner});
-        const Line lower = make_line({outer, point(e.lower_outer), point(e.lower_inner), inner});
-        const double front = std::min(outer.z, inner.z) - kDepthFraction * s;
+        const EyeLines eye = eye_lines(e, point, s);
+        const glm::dvec3 &outer = eye.outer, &inner = eye.inner;
         const glm::dvec3 lid_centre = 0.5 * (point(e.lower_outer) + point(e.lower_inner));
-        const double widest = widest_opening(upper, lower);
         const glm::dvec2 cheek(lid_centre.x + e.outward * 0.03 * s, lid_centre.y - kCheekCentreBelowLidFraction * s);
         auto& blink = lids.basis[static_cast<std::size_t>(e.blink)];
         auto& raise = lids.basis[static_cast<std::size_t>(e.cheek)];
         for (std::size_t v = 0; v < rest.size(); ++v) {
             const glm::dvec3& p = local[v];
-            if (region(v) == 2 || p.z < front) continue;  // never the mouth interior or the back
-            const auto u = upper.at(p.x), l = lower.at(p.x);
+            if (region(v) == 2 || p.z < eye.front) continue;  // never the mouth interior or the back
+            const auto u = eye.upper.at(p.x), l = eye.lower.at(p.x);
             // Upper lid: from the margin (weight 1) to the crease (0), brought down onto the
             // lower lid at the same x; the corners, where the lines meet, do not move. The lid's
             // inner rim at the margin (labelled eye, as on MakeHuman, whose lid turns in under the
             // landmarks) moves with it: left behind it cut a notch into the raised lid.
             if (u && l && (region(v) == 0 || region(v) == 3)) {
-                const double h = p.y - u->y;
-                if (h >= -tolerance && h < upper_height) {
-                    const double w = 1.0 - smoothstep(0.0, upper_height, std::max(h, 0.0));
-                    const double taper = widest > 0 ? std::clamp((u->y - l->y) / widest, 0.0, 1.0) : 0.0;
+                if (const auto w = upper_lid_weight(p.y - u->y, s)) {
+                    const double taper = opening_share(eye, *u, *l, 1.0);
                     const glm::dvec3 overlap(0.0, -kOverlapFraction * s * taper, kOverlapForwardFraction * s * taper);
-                    glm::dvec3 d = w * (*l - *u + overlap);
+                    glm::dvec3 d = *w * (*l - *u + overlap);
                     if (!eyeballs.empty()) d.z += forward_needed(p + d);
                     if (glm::length(d) > 0) {
                         blink.vertex.push_back(static_cast<int>(v));

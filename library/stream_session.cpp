@@ -114,11 +114,12 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
                 if (d < 0) throw InvalidInput("\"duration\" is negative");
                 end = t + d;
             }
-            if (end) within_limit(*end, "the phone's end");
-            if (end)
+            if (end) {
+                within_limit(*end, "the phone's end");
                 animator_.push_phone(t, *end, code);
-            else
+            } else {
                 animator_.push_phone(t, code);
+            }
         } else if (j.contains("emotion")) {
             const auto name = string_field(j, "emotion", at);
             const int e = emotion_index(to_lower_ascii(name));

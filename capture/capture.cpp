@@ -19,6 +19,7 @@
 #include "capture/detail/head_pose.h"
 #include "capture/detail/lip_closure.h"
 #include "capture/detail/lip_refine.h"
+#include "capture/detail/median.h"
 #include "capture/detail/mpeg_ps.h"
 #include "capture/lip_geometry.h"
 #include "capture/one_euro.h"
@@ -109,13 +110,6 @@ void backfill(std::vector<RawFrame>& raw, detail::FaceTracker& tracker, std::siz
         f.confidence = t.confidence;
         f.points = t.points;
     }
-}
-
-double median(std::vector<double> v) {
-    if (v.empty()) return 0.0;
-    const auto mid = v.begin() + static_cast<long>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
 }
 
 // Smooths every landmark coordinate (and yaw, pitch) over each run of consecutive valid frames;
@@ -430,7 +424,7 @@ LipTrack Capturer::capture(const std::filesystem::path& video, CaptureStats* sta
         std::vector<double> s;
         for (const auto& r : raw)
             if (r.valid) s.push_back(face_scale_px(r.points, r.pose ? r.pose->yaw_deg * kDegToRad : 0.0));
-        s_ref = median(s);
+        s_ref = detail::median(s);
         if (options.smooth)
             smooth_runs(raw, v.fps, s_ref, {options.smooth_min_cutoff_hz, options.smooth_beta, 4.0});
         // After smoothing, so a closure keeps openness 0 (smoothing would lift a 2-frame one).

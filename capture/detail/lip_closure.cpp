@@ -5,9 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
+
+#include "capture/detail/median.h"
 
 namespace oris::capture::detail {
 namespace {
@@ -26,12 +29,6 @@ double bilinear(const cv::Mat& m, glm::dvec2 q) {
     const double fx = x - x0, fy = y - y0;
     auto at = [&](int yy, int xx) { return static_cast<double>(m.at<float>(yy, xx)); };
     return (1 - fy) * ((1 - fx) * at(y0, x0) + fx * at(y0, x1)) + fy * ((1 - fx) * at(y1, x0) + fx * at(y1, x1));
-}
-
-double median(std::vector<double>& v) {
-    const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-    std::nth_element(v.begin(), mid, v.end());
-    return *mid;
 }
 
 std::vector<cv::Point> loop(const ClosurePoints& p, int first, int last, cv::Point2d origin) {
@@ -87,7 +84,7 @@ ClosureEvidence lip_closure(const cv::Mat& bgr, const ClosurePoints& p, double s
             else if (!inner.at<std::uint8_t>(y, x)) lips.push_back(red.at<float>(y, x));
         }
     if (skin.empty() || lips.empty()) return e;
-    const double skin_lum = median(skin), lip_red = median(lips);
+    const double skin_lum = median(std::move(skin)), lip_red = median(std::move(lips));
     if (!(skin_lum > 0) || !(lip_red > 0)) return e;  // no red lips to compare with: not measured
 
     // Across the midline: the least redness and luminance along each pair's segment.
@@ -136,7 +133,7 @@ std::array<double, 3> closed_lip_offsets(const std::vector<const ClosurePoints*>
             const double s = glm::length((*p)[45] - (*p)[36]);
             if (s > 0) g.push_back(glm::length((*p)[static_cast<std::size_t>(kPairs[k][0])] - (*p)[static_cast<std::size_t>(kPairs[k][1])]) / s);
         }
-        if (!g.empty()) out[k] = median(g);
+        if (!g.empty()) out[k] = median(std::move(g));
     }
     return out;
 }

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "rig/detail/triangle_bvh.h"
 #include "rig/lip_regions.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/math.h"
@@ -211,27 +212,6 @@ struct TemplateMap {
 };
 
 // ---- surface queries ---------------------------------------------------------------------
-dvec3 closest_on_triangle(const dvec3& p, const dvec3& a, const dvec3& b, const dvec3& c) {
-    // Ericson, Real-Time Collision Detection, 5.1.5 (region tests on barycentric coordinates).
-    const dvec3 ab = b - a, ac = c - a, ap = p - a;
-    const double d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
-    if (d1 <= 0 && d2 <= 0) return a;
-    const dvec3 bp = p - b;
-    const double d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3) return b;
-    const double vc = d1 * d4 - d3 * d2;
-    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-    const dvec3 cp = p - c;
-    const double d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
-    if (d6 >= 0 && d5 <= d6) return c;
-    const double vb = d5 * d2 - d1 * d6;
-    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-    const double va = d3 * d6 - d5 * d4;
-    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-    const double denom = 1 / (va + vb + vc);
-    return a + ab * (vb * denom) + ac * (vc * denom);
-}
-
 struct Surface {
     const Mesh& mesh;
     std::vector<std::array<int, 3>> tris;  // skin triangles only
@@ -240,7 +220,7 @@ struct Surface {
         double best = std::numeric_limits<double>::infinity();
         dvec3 out = p;
         for (const auto& t : tris) {
-            const dvec3 q = closest_on_triangle(p, mesh.positions[static_cast<std::size_t>(t[0])],
+            const dvec3 q = detail::closest_on_triangle(p, mesh.positions[static_cast<std::size_t>(t[0])],
                                                 mesh.positions[static_cast<std::size_t>(t[1])],
                                                 mesh.positions[static_cast<std::size_t>(t[2])]);
             const double d = glm::dot(q - p, q - p);

@@ -55,14 +55,22 @@ void run(benchmark::State& state, const Bench& b) {
     state.SetItemsProcessed(state.iterations());
 }
 
-void BM_PoseMediaPipe(benchmark::State& state) {
-    static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 0);
-    run(state, *b);
+// Each bundled face placed once per run, shared by its posing and its mouth-parts benchmark.
+const Bench& mediapipe() {
+    static const auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 0);
+    return *b;
 }
-void BM_PoseMakeHuman(benchmark::State& state) {
-    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
-    run(state, *b);
+const Bench& makehuman() {
+    static const auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
+    return *b;
 }
+const Bench& ict() {
+    static const auto b = make("ict", "ict_face_only.obj", "cm", "", 0);
+    return *b;
+}
+
+void BM_PoseMediaPipe(benchmark::State& state) { run(state, mediapipe()); }
+void BM_PoseMakeHuman(benchmark::State& state) { run(state, makehuman()); }
 void BM_PoseSubdivided100k(benchmark::State& state) {
     // The MediaPipe face split 1-to-4 four times: 225,280 triangles, 113,000 vertices.
     static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 4);
@@ -79,18 +87,9 @@ void place_parts(benchmark::State& state, const Bench& b) {
     state.counters["face_vertices"] = static_cast<double>(b.placed.mesh.vertex_count());
     state.counters["part_triangles"] = static_cast<double>(asset.triangles.size());
 }
-void BM_PlaceMouthPartsMediaPipe(benchmark::State& state) {
-    static auto b = make("mediapipe", "canonical_face_model_open_mouth.obj", "cm", "", 0);
-    place_parts(state, *b);
-}
-void BM_PlaceMouthPartsMakeHuman(benchmark::State& state) {
-    static auto b = make("makehuman", "makehuman_head_y5.9.obj", "dm", "lip_contact_ring_vertices_head.txt", 0);
-    place_parts(state, *b);
-}
-void BM_PlaceMouthPartsIct(benchmark::State& state) {
-    static auto b = make("ict", "ict_face_only.obj", "cm", "", 0);
-    place_parts(state, *b);
-}
+void BM_PlaceMouthPartsMediaPipe(benchmark::State& state) { place_parts(state, mediapipe()); }
+void BM_PlaceMouthPartsMakeHuman(benchmark::State& state) { place_parts(state, makehuman()); }
+void BM_PlaceMouthPartsIct(benchmark::State& state) { place_parts(state, ict()); }
 
 BENCHMARK(BM_PoseMediaPipe)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PoseMakeHuman)->Unit(benchmark::kMicrosecond);

@@ -183,7 +183,15 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                 if (!keep.back()) continue;
                 real_open.push_back(f.mm[LipDim::Openness].value_or(0.0));
                 real_width.push_back(f.mm[LipDim::Width].value_or(0.0));
+                rc.series.frame.push_back(f.index);
+                rc.series.time_s.push_back(f.time_s);
+                const auto in = std::find_if(c.phones.begin(), c.phones.end(), [&](const speech::TimedLabel& p) {
+                    return f.time_s >= p.start_s && f.time_s < p.end_s;
+                });
+                rc.series.phone.push_back(in == c.phones.end() ? std::string() : in->label);
+                rc.series.pause.push_back(in == c.phones.end() || speech::is_pause_label(in->label));
             }
+        rc.series.real_openness_mm = real_open;
         auto kept = [&](std::vector<double>& v) {
             std::size_t n = 0;
             for (std::size_t k = 0; k < v.size() && k < keep.size(); ++k)
@@ -195,10 +203,12 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
         kept(open);
         kept(width);
         rc.built = score(real_open, real_width, open, width, options.max_lag);
+        rc.series.built_openness_mm = open;
         animate_lips(face, deformer, starter, c, open, width);
         kept(open);
         kept(width);
         rc.starter = score(real_open, real_width, open, width, options.max_lag);
+        rc.series.starter_openness_mm = open;
         rc.frames = static_cast<int>(real_open.size());
         rc.status = "used";
         out.clips.push_back(rc);

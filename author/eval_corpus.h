@@ -31,10 +31,23 @@ struct ResynthScore {
     int openness_lag = 0, width_lag = 0;
 };
 
+//! The compared frames of one clip, in order: what its scores correlate (`oris eval resynth
+//! --json`, "series"), so that any part of a clip (its pauses, its closed frames) can be scored
+//! apart from the others.
+struct ResynthSeries {
+    std::vector<int> frame;                //!< the track's frame index
+    std::vector<double> time_s;
+    std::vector<std::string> phone;        //!< the phone label the frame falls in ("" none)
+    std::vector<bool> pause;               //!< in a pause (speech::is_pause_label) or in no phone
+    std::vector<double> real_openness_mm;  //!< tracked
+    std::vector<double> built_openness_mm, starter_openness_mm;  //!< the rig animated with each
+};
+
 struct ResynthClip {
     std::string clip;
     int frames = 0;       //!< valid frames compared
     ResynthScore built, starter;
+    ResynthSeries series;  //!< the openness series the scores correlate
     std::string status;   //!< "used" or why the clip was left out
 };
 

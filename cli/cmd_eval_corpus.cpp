@@ -92,14 +92,21 @@ void add_resynth(CLI::App& eval, Report& report) {
             std::string padded = name;
             padded.resize(std::max<std::size_t>(name.size(), 28), ' ');
             report.lines.push_back(padded + score_text(c.built) + " |        " + score_text(c.starter));
+            const auto& sr = c.series;
+            ordered_json pause = ordered_json::array();
+            for (bool b : sr.pause) pause.push_back(b);
             rows.push_back({{"clip", c.clip}, {"frames", c.frames}, {"built", score_json(c.built)},
-                            {"starter", score_json(c.starter)}, {"status", c.status}});
+                            {"starter", score_json(c.starter)}, {"status", c.status},
+                            {"series", {{"frame", sr.frame}, {"time_s", sr.time_s}, {"phone", sr.phone},
+                                        {"pause", pause}, {"real_openness_mm", sr.real_openness_mm},
+                                        {"built_openness_mm", sr.built_openness_mm},
+                                        {"starter_openness_mm", sr.starter_openness_mm}}}});
         }
         std::string mean = "mean";
         mean.resize(28, ' ');
         report.lines.push_back(mean + score_text(r.mean_built) + " |        " + score_text(r.mean_starter));
         report.summary = {{"command", "eval resynth"}, {"rig", face.rig.id}, {"starter", starter},
-                          {"max_lag", o->max_lag}, {"speech_only", o->speech_only}, {"library_from", o->library_from}, {"clips", rows}, {"mean_built", score_json(r.mean_built)},
+                          {"max_lag", o->max_lag}, {"speech_only", o->speech_only}, {"lip_closure", o->lip_closure}, {"library_from", o->library_from}, {"clips", rows}, {"mean_built", score_json(r.mean_built)},
                           {"mean_starter", score_json(r.mean_starter)}};
     });
 }

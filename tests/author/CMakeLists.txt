@@ -41,3 +41,14 @@ foreach(face makehuman mediapipe ict)
   add_test(NAME eval_identify_${face} COMMAND sh -c "${identify_cmd}")
   set_tests_properties(eval_identify_${face} PROPERTIES LABELS eval)
 endforeach()
+# Where --lip-closure's resynthesis loses (README, "Lip closure"): the within-talker resynthesis
+# without and with closure, as --json with every compared frame's series, then
+# samples/tools/resynth_closure.py, which fails unless the series reproduce the command's r.
+if(Python3_FOUND)
+  set(resynth_off ${CMAKE_CURRENT_BINARY_DIR}/resynth_makehuman.json)
+  set(resynth_on ${CMAKE_CURRENT_BINARY_DIR}/resynth_makehuman_lip_closure.json)
+  set(resynth_cmd "$<TARGET_FILE:oris> eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/makehuman/rig.json --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2")
+  add_test(NAME eval_resynth_lip_closure_makehuman
+           COMMAND sh -c "${resynth_cmd} --json > ${resynth_off} && ${resynth_cmd} --lip-closure --json > ${resynth_on} && ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/samples/tools/resynth_closure.py --check ${resynth_off} ${resynth_on}")
+  set_tests_properties(eval_resynth_lip_closure_makehuman PROPERTIES LABELS eval)
+endif()

@@ -91,6 +91,30 @@ TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
         EXPECT_GT(3 * s.frames, a.frames) << a.clip;
         ASSERT_TRUE(s.built.openness_r) << a.clip;
         EXPECT_NE(*s.built.openness_r, *a.built.openness_r) << a.clip;
+        // The series are what the scores correlate: one entry a compared frame, and Pearson r of
+        // them is the clip's r, for both libraries.
+        for (const auto* c : {&a, &s}) {
+            const auto& sr = c->series;
+            const auto n = static_cast<std::size_t>(c->frames);
+            ASSERT_EQ(sr.frame.size(), n) << c->clip;
+            ASSERT_EQ(sr.time_s.size(), n);
+            ASSERT_EQ(sr.phone.size(), n);
+            ASSERT_EQ(sr.pause.size(), n);
+            ASSERT_EQ(sr.real_openness_mm.size(), n);
+            ASSERT_EQ(sr.built_openness_mm.size(), n);
+            ASSERT_EQ(sr.starter_openness_mm.size(), n);
+            EXPECT_TRUE(std::is_sorted(sr.frame.begin(), sr.frame.end()));
+            EXPECT_EQ(pearson(sr.real_openness_mm, sr.built_openness_mm), c->built.openness_r) << c->clip;
+            EXPECT_EQ(pearson(sr.real_openness_mm, sr.starter_openness_mm), c->starter.openness_r) << c->clip;
+        }
+        // GRID's clips start and end in silence: all frames include pauses at both ends, the
+        // speech's frames start and end inside a phone that is not a pause.
+        EXPECT_TRUE(a.series.pause.front() && a.series.pause.back()) << a.clip;
+        EXPECT_FALSE(s.series.pause.front() || s.series.pause.back()) << a.clip;
+        std::size_t first_speech = 0;
+        while (first_speech < a.series.pause.size() && a.series.pause[first_speech]) ++first_speech;
+        ASSERT_LT(first_speech, a.series.frame.size()) << a.clip;
+        EXPECT_EQ(s.series.frame.front(), a.series.frame[first_speech]) << a.clip;
     }
     // --library-from own: each clip's library from its own key postures alone (the diagnostic):
     // another library than leave-one-out's, the same starter beside it.

@@ -181,6 +181,7 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
             if (f.valid) {
                 keep.push_back(f.time_s >= speech_from && f.time_s < speech_to);
                 if (!keep.back()) continue;
+                rc.times.push_back(f.time_s);
                 real_open.push_back(f.mm[LipDim::Openness].value_or(0.0));
                 real_width.push_back(f.mm[LipDim::Width].value_or(0.0));
             }
@@ -195,10 +196,14 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
         kept(open);
         kept(width);
         rc.built = score(real_open, real_width, open, width, options.max_lag);
+        rc.built_openness = open;
         animate_lips(face, deformer, starter, c, open, width);
         kept(open);
         kept(width);
         rc.starter = score(real_open, real_width, open, width, options.max_lag);
+        rc.starter_openness = open;
+        rc.real_openness = real_open;
+        rc.phones = c.phones;
         rc.frames = static_cast<int>(real_open.size());
         rc.status = "used";
         out.clips.push_back(rc);

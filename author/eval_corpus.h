@@ -36,6 +36,10 @@ struct ResynthClip {
     int frames = 0;       //!< valid frames compared
     ResynthScore built, starter;
     std::string status;   //!< "used" or why the clip was left out
+    //! The compared frames' series (what the scores correlate, for plots): time (s), the tracked
+    //! openness and the rig's animated with the built and with the starter library (mm).
+    std::vector<double> times, real_openness, built_openness, starter_openness;
+    std::vector<speech::TimedLabel> phones;  //!< the clip's phone timings, as animated
 };
 
 //! Which clips each clip's library is built from. `Others` is the evaluation (leave one clip

@@ -8,11 +8,13 @@
 #include "cli/registry.h"
 #include "library/viseme_library.h"
 #include "media/confusion.h"
+#include "media/plot.h"
 #include "render/render.h"
 #include "rig/mouth_parts.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/json_io.h"
+#include "speech/phonemes.h"
 
 namespace oris::cli {
 namespace {
@@ -39,7 +41,24 @@ struct ResynthOpts {
     int jobs = 1, max_lag = 2;
     bool speech_only = false, lip_closure = false;
     std::string library_from = "others";
+    std::string plots;
 };
+
+// One clip's PNG: the tracked openness against the rig's with the built and the starter library,
+// over the compared frames, with the clip's phones under the time axis.
+void write_resynth_plot(const std::filesystem::path& dir, const author::ResynthClip& c) {
+    std::vector<media::PlotSeries> series{{"tracked openness", {30, 30, 30}, c.real_openness},
+                                          {"built library", {200, 40, 40}, c.built_openness},
+                                          {"starter library", {40, 90, 200}, c.starter_openness}};
+    std::vector<media::PlotLabel> labels;
+    for (const auto& p : c.phones)
+        labels.push_back({p.start_s, p.end_s, speech::is_pause_label(p.label) ? "_" : p.label});
+    const std::string name = std::filesystem::path(c.clip).stem().string();
+    render::write_png(dir / (name + ".png"),
+                      media::plot_lips(c.times, series, labels,
+                                       name + ": openness (mm), built r " + r_text(c.built.openness_r) +
+                                           ", starter r " + r_text(c.starter.openness_r)));
+}
 
 void add_resynth(CLI::App& eval, Report& report) {
     auto* cmd = eval.add_subcommand(
@@ -59,6 +78,8 @@ void add_resynth(CLI::App& eval, Report& report) {
     cmd->add_flag("--speech-only", o->speech_only,
                   "compare only the frames from the first phone's start to the last one's end (not the pauses)");
     cmd->add_flag("--lip-closure", o->lip_closure, "capture with lip closure (oris capture --lip-closure)");
+    cmd->add_option("--plots", o->plots,
+                    "directory (created) for one PNG per clip: tracked and animated openness over time");
     cmd->callback([o, &report] {
         std::vector<author::ClipSpec> clips;
         if (!o->manifest.empty()) clips = author::read_manifest(o->manifest);
@@ -92,6 +113,10 @@ void add_resynth(CLI::App& eval, Report& report) {
             std::string padded = name;
             padded.resize(std::max<std::size_t>(name.size(), 28), ' ');
             report.lines.push_back(padded + score_text(c.built) + " |        " + score_text(c.starter));
+            if (!o->plots.empty()) {
+                std::filesystem::create_directories(o->plots);
+                write_resynth_plot(o->plots, c);
+            }
             rows.push_back({{"clip", c.clip}, {"frames", c.frames}, {"built", score_json(c.built)},
                             {"starter", score_json(c.starter)}, {"status", c.status}});
         }

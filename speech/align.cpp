@@ -101,6 +101,7 @@ Decoder make_decoder(const AlignOptions& options,
                              "-wbeam", word_beam,
                              "-pbeam", beam,
                              "-lw", lm_weight,
+                             "-remove_silence", "no",
                              "-logfn", "/dev/null",
                              nullptr);
     if (!dec.config) throw IoError("pocketsphinx: bad configuration");

@@ -353,6 +353,36 @@ TEST(Align, GridClipMatchesTheCorpusWordAlignment) {
     EXPECT_FALSE(a.low_confidence);
 }
 
+// Timings are the audio's own. pocketsphinx's voice-activity detection (-remove_silence, on by
+// default) drops the frames it judges silent and numbers only the others, which put every word
+// of GRID's lbax4n 0.3 s early ("lay" at 0.14 s in the noisy pause, "now" ending at 1.68 s;
+// the speech is loud from 0.47 s to 2.01 s, and the lips close for "blue" at 0.72 s on the
+// video). The aligned words must span the loud part of the audio: from its first to its last
+// 10 ms frame within kLoudFrameDb of the 95th percentile of frame energy.
+TEST(Align, WordsSpanTheLoudPartOfTheAudioAfterANoisyPause) {
+    const auto samples = oris::speech::read_audio_16k(kData / "lbax4n.mpg");
+    const auto a = align_samples(samples, std::string("lay blue at x four now"));
+    ASSERT_EQ(a.words.size(), 6u);
+    const std::size_t hop = static_cast<std::size_t>(oris::speech::kAlignSampleRate / oris::speech::kAlignFrameRate);
+    std::vector<double> db;
+    for (std::size_t i = 0; i + hop <= samples.size(); i += hop) {
+        double e = 0;
+        for (std::size_t k = i; k < i + hop; ++k) e += static_cast<double>(samples[k]) * samples[k];
+        db.push_back(10 * std::log10(e / static_cast<double>(hop) + 1));
+    }
+    std::vector<double> sorted = db;
+    std::sort(sorted.begin(), sorted.end());
+    const double loud = sorted[static_cast<std::size_t>(0.95 * static_cast<double>(sorted.size() - 1))] -
+                        oris::speech::kLoudFrameDb;
+    const auto first = std::find_if(db.begin(), db.end(), [&](double v) { return v >= loud; });
+    const auto last = std::find_if(db.rbegin(), db.rend(), [&](double v) { return v >= loud; });
+    const double onset_s = static_cast<double>(first - db.begin()) / oris::speech::kAlignFrameRate;
+    const double offset_s = static_cast<double>(db.rend() - last) / oris::speech::kAlignFrameRate;
+    EXPECT_NEAR(a.words.front().start_s, onset_s, kGridWordToleranceS);
+    EXPECT_NEAR(a.words.back().end_s, offset_s, kGridWordToleranceS);
+    EXPECT_FALSE(a.low_confidence);
+}
+
 TEST(Align, RecordedSpeechWordsComeOutInOrderWithPlausibleDurations) {
     ASSERT_TRUE(fs::exists(kGoForward)) << "install pocketsphinx-testdata";
     const auto a = align_audio(kGoForward, "go forward ten meters");

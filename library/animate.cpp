@@ -19,6 +19,7 @@ namespace oris::library {
 namespace {
 
 using detail::kKeyMergeS;
+using detail::kPauseReachS;
 
 int code_of(std::string_view c) { return viseme_index(c); }
 
@@ -300,6 +301,16 @@ std::vector<Key> key_visemes(const speech::PhonemeTimeline& timeline, const Vise
         }
         if (!keys.empty() && k.time_s <= keys.back().time_s + kKeyMergeS) {
             keys.back().end_s = std::max(keys.back().end_s, k.end_s);
+            continue;
+        }
+        // a long pause: the rest is reached kPauseReachS into it and held until kPauseReachS
+        // before its end, instead of one key at its middle that the lips glide to for half of it
+        if (k.code == 0 && k.end_s - k.start_s > 2 * kPauseReachS) {
+            Key first = k, last = k;
+            first.time_s = k.start_s + kPauseReachS;
+            last.time_s = k.end_s - kPauseReachS;
+            keys.push_back(first);
+            keys.push_back(last);
             continue;
         }
         keys.push_back(k);

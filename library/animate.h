@@ -1,7 +1,7 @@
 #pragma once
 //! \file The expressive speech animator (docs/model.md 10, 11) as a chain of pure passes:
 //!
-//!   keys   = key_visemes(timeline, lib)            one key per timed phoneme, at its middle
+//!   keys   = key_visemes(timeline, lib)            one key per timed phoneme, at its middle (long pauses two)
 //!   speech = speech_trajectory(keys, times, opt)   interpolation | coarticulation | dynamics
 //!   speech = enforce_closures(speech, keys, ...)   /p b m/ and /f v/ reach their targets
 //!   frames = blend_emotion(speech, mood, ...)      w_V*m_V + w_E*(1 - kappa)*m_E, then clamped
@@ -91,7 +91,8 @@ struct AnimateOptions {
 };
 
 //! One key per timed phoneme at t_start + duration / 2 (keys closer than 1e-9 s to the previous
-//! are dropped). hx takes the next vowel's target, q holds the previous key's.
+//! are dropped); a pause longer than 2 x detail::kPauseReachS has two rest keys instead, that far
+//! inside either end (docs/model.md 11.1). hx takes the next vowel's target, q holds the previous key's.
 struct Key {
     double time_s = 0;
     double start_s = 0, end_s = 0;

@@ -5,7 +5,7 @@
 //! - oris: time_s, the contractions and lip dimensions (produce/animate_to_video.h write_curves);
 //! - oculus: time_s, then one weight column per Oculus viseme (library::kOculusTargetNames), the
 //!   weights of the two keys around each frame cross-fading linearly between the key times (the
-//!   animator's keys, library::key_visemes: one per phone at its middle), summing to 1 as
+//!   animator's keys, library::key_visemes: one per phone at its middle, two in a long pause), summing to 1 as
 //!   OVRLipSync's viseme frame does;
 //! - arkit: Live Link Face's CSV (Timecode, BlendShapeCount, the 52 blendshapes capitalised, then
 //!   the head and eye rotations, here 0), the weights the non-negative least-squares fit of each

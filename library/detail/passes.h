@@ -12,6 +12,9 @@
 namespace oris::library::detail {
 
 inline constexpr double kKeyMergeS = 1e-9;         //!< keys closer than this are one key
+//! A pause longer than twice this has two rest keys, this far inside either end (docs/model.md
+//! 11.1): the lips close within about a phone's length after the speech and open as late before it.
+inline constexpr double kPauseReachS = 0.1;
 inline constexpr double kMaxDynamicsStepS = 1e-3;  //!< integration sub-step of the muscle dynamics
 
 //! Cubic Hermite on [x0, x1] through y0, y1 with tangents m0, m1, at t.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "library/detail/passes.h"
 #include "library/lip_checks.h"
 #include "library/starter.h"
 #include "rig/measure.h"
@@ -247,6 +248,29 @@ TEST(AnimateInterpolation, MonotoneCubicDoesNotOvershoot) {
             ASSERT_GE(speech[i][p], lo - kExactTol);
             ASSERT_LE(speech[i][p], hi + kExactTol);
         }
+    }
+}
+
+// A long pause rests the lips from kPauseReachS after it starts until kPauseReachS before it
+// ends (two rest keys); a pause too short for that keeps one key at its middle, like any phone.
+TEST(AnimateKeys, ALongPauseHoldsTheRestAndAShortOneHasOneKey) {
+    using oris::library::detail::kPauseReachS;
+    const auto& f = test::face("makehuman");
+    const auto l = starter_library(*f.deformer);
+    const auto t = timeline({{"aa", 0.2}, {"_", 0.9}, {"aa", 0.2}, {"_", 0.15}, {"aa", 0.2}});
+    const auto keys = key_visemes(t, l);
+    ASSERT_EQ(keys.size(), 6u);
+    EXPECT_NEAR(keys[1].time_s, 0.2 + kPauseReachS, kExactTol);
+    EXPECT_NEAR(keys[2].time_s, 1.1 - kPauseReachS, kExactTol);
+    EXPECT_NEAR(keys[4].time_s, 1.3 + 0.15 / 2, kExactTol);
+    AnimateOptions o;
+    std::vector<double> times;
+    for (double x = 0; x < t.end_s(); x += 0.01) times.push_back(x);
+    const auto speech = speech_trajectory(keys, times, o);
+    for (std::size_t i = 0; i < times.size(); ++i) {
+        if (times[i] < keys[1].time_s || times[i] > keys[2].time_s) continue;
+        for (int p = 0; p < kActuatorCount; ++p)
+            ASSERT_NEAR(speech[i][p], l.visemes[0].contractions[p], kExactTol) << times[i];
     }
 }
 

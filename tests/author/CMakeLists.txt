@@ -15,14 +15,16 @@ target_include_directories(author_test PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_options(author_test PRIVATE -Wno-maybe-uninitialized)  # OpenMesh, as on oris_rig
 gtest_discover_tests(author_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS author)
 # The evaluations of issue 12 as CTest cases: they print the README's resynthesis tables
-# (within talker s1 and across the six GRID talkers) and fail when the command fails.
+# (within talker s1 and across the six GRID talkers) and fail when the command fails; across
+# talkers they also draw each clip's openness (--plots) into resynth_plots_<face>/ here.
 foreach(face makehuman mediapipe)
   add_test(NAME eval_resynth_within_talker_${face}
            COMMAND oris eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
                    --manifest ${PROJECT_SOURCE_DIR}/samples/grid/s1_clips.tsv --jobs 2)
   add_test(NAME eval_resynth_across_talkers_${face}
            COMMAND oris eval resynth --rig ${PROJECT_SOURCE_DIR}/samples/${face}/rig.json
-                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/six_talkers.tsv --jobs 2)
+                   --manifest ${PROJECT_SOURCE_DIR}/samples/grid/six_talkers.tsv --jobs 2
+                   --plots ${CMAKE_CURRENT_BINARY_DIR}/resynth_plots_${face})
   set_tests_properties(eval_resynth_within_talker_${face} eval_resynth_across_talkers_${face}
                        PROPERTIES LABELS eval)
 endforeach()

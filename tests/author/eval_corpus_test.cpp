@@ -87,6 +87,17 @@ TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
     ASSERT_EQ(all.clips.size(), speech.clips.size());
     for (std::size_t i = 0; i < all.clips.size(); ++i) {
         const auto &a = all.clips[i], &s = speech.clips[i];
+        // the series kept for --plots are the ones the scores correlate, frame for frame
+        for (const auto* c : {&a, &s}) {
+            ASSERT_EQ(c->times.size(), static_cast<std::size_t>(c->frames)) << c->clip;
+            ASSERT_EQ(c->real_openness.size(), c->times.size()) << c->clip;
+            ASSERT_EQ(c->built_openness.size(), c->times.size()) << c->clip;
+            ASSERT_EQ(c->starter_openness.size(), c->times.size()) << c->clip;
+            EXPECT_TRUE(std::is_sorted(c->times.begin(), c->times.end())) << c->clip;
+            EXPECT_EQ(pearson(c->real_openness, c->built_openness), c->built.openness_r) << c->clip;
+            EXPECT_EQ(pearson(c->real_openness, c->starter_openness), c->starter.openness_r) << c->clip;
+            EXPECT_FALSE(c->phones.empty()) << c->clip;
+        }
         EXPECT_LT(s.frames, a.frames) << a.clip;
         EXPECT_GT(3 * s.frames, a.frames) << a.clip;
         ASSERT_TRUE(s.built.openness_r) << a.clip;

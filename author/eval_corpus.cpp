@@ -209,6 +209,7 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
         kept(width);
         rc.starter = score(real_open, real_width, open, width, options.max_lag);
         rc.series.starter_openness_mm = open;
+        rc.phones = c.phones;
         rc.frames = static_cast<int>(real_open.size());
         rc.status = "used";
         out.clips.push_back(rc);

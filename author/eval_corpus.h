@@ -49,6 +49,7 @@ struct ResynthClip {
     ResynthScore built, starter;
     ResynthSeries series;  //!< the openness series the scores correlate
     std::string status;   //!< "used" or why the clip was left out
+    std::vector<speech::TimedLabel> phones;  //!< the clip's phone timings, as animated
 };
 
 //! Which clips each clip's library is built from. `Others` is the evaluation (leave one clip

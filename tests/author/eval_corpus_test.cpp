@@ -87,6 +87,8 @@ TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
     ASSERT_EQ(all.clips.size(), speech.clips.size());
     for (std::size_t i = 0; i < all.clips.size(); ++i) {
         const auto &a = all.clips[i], &s = speech.clips[i];
+        // the phones the plots draw under the series (the series are checked below)
+        for (const auto* c : {&a, &s}) EXPECT_FALSE(c->phones.empty()) << c->clip;
         EXPECT_LT(s.frames, a.frames) << a.clip;
         EXPECT_GT(3 * s.frames, a.frames) << a.clip;
         ASSERT_TRUE(s.built.openness_r) << a.clip;
@@ -104,6 +106,7 @@ TEST(EvalCorpus, SpeechOnlyAndLibraryFrom) {
             ASSERT_EQ(sr.built_openness_mm.size(), n);
             ASSERT_EQ(sr.starter_openness_mm.size(), n);
             EXPECT_TRUE(std::is_sorted(sr.frame.begin(), sr.frame.end()));
+            EXPECT_TRUE(std::is_sorted(sr.time_s.begin(), sr.time_s.end()));
             EXPECT_EQ(pearson(sr.real_openness_mm, sr.built_openness_mm), c->built.openness_r) << c->clip;
             EXPECT_EQ(pearson(sr.real_openness_mm, sr.starter_openness_mm), c->starter.openness_r) << c->clip;
         }

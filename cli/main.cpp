@@ -22,6 +22,14 @@ void print_nested(const std::exception& e, int depth = 0) {
     }
 }
 
+// The --json summary and error: a path or a message quoting the user's bytes may hold bytes that
+// are not UTF-8 (a Latin-1 file name), which a JSON string cannot; each such byte is printed as
+// U+FFFD rather than letting nlohmann-json throw (before: std::terminate after the command had
+// written its outputs). The message on stderr keeps the bytes as they were.
+std::string json_text(const nlohmann::ordered_json& j) {
+    return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,16 +76,16 @@ int main(int argc, char** argv) {
         return 2;
     } catch (const oris::InvalidInput& e) {
         print_nested(e);
-        if (json) std::cout << nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        if (json) std::cout << json_text(nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}) << '\n';
         return 1;
     } catch (const std::exception& e) {
         print_nested(e);
-        if (json) std::cout << nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}.dump(2) << '\n';
+        if (json) std::cout << json_text(nlohmann::ordered_json{{"ok", false}, {"error", e.what()}}) << '\n';
         return 1;
     }
     if (json) {
         report.summary["ok"] = report.exit_code == 0;
-        std::cout << report.summary.dump(2) << '\n';
+        std::cout << json_text(report.summary) << '\n';
     } else {
         for (const auto& l : report.lines) std::cout << l << '\n';
     }

@@ -12,6 +12,7 @@
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::author {
 namespace {
@@ -96,11 +97,12 @@ std::string ArkitShapes::json() const {
             left.push_back(e);
         }
     }
-    return nlohmann::ordered_json{{"tolerance_mm", tolerance_mm},
-                                  {"relative_tolerance", relative_tolerance},
-                                  {"made", made_list},
-                                  {"left_out", left}}
-        .dump();
+    const nlohmann::ordered_json j = {{"tolerance_mm", tolerance_mm},
+                                      {"relative_tolerance", relative_tolerance},
+                                      {"made", made_list},
+                                      {"left_out", left}};
+    jsonio::check_utf8(j, "ARKit shapes");  // the scans' paths
+    return j.dump();
 }
 
 ArkitShapes make_arkit_shapes(const rig::RiggedFace& face, const ArkitSource& source, const ArkitOptions& options) {

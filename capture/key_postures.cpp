@@ -8,6 +8,7 @@
 
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::capture {
 namespace {
@@ -157,6 +158,7 @@ void write_targets(const std::filesystem::path& path, const LipTrack& track, con
                       {"observations", obs}};
     }
     j["targets"] = t;
+    jsonio::check_utf8(j, path.string());
     write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 

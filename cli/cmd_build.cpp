@@ -169,8 +169,9 @@ void add_build_command(CLI::App& app, Report& report) {
     cmd->add_option("--jobs", o->jobs, "clips captured in parallel")->capture_default_str()->check(CLI::Range(1, 256));
     cmd->add_option("--transcript", o->transcript, "one clip: its timed transcript (any format oris reads)")
         ->check(CLI::ExistingFile);
-    cmd->add_option("--text", o->text, "one clip: what is said, aligned on its audio");
-    cmd->add_option("--talker", o->talker, "one clip: who speaks (default: from a GRID name, s1_...)");
+    cmd->add_option("--text", o->text, "one clip: what is said, aligned on its audio")->check(utf8_text());
+    cmd->add_option("--talker", o->talker, "one clip: who speaks (default: from a GRID name, s1_...)")
+        ->check(utf8_text());
     cmd->add_option("--starter", o->starter,
                     "library whose targets, rescaled, fill visemes no clip covers and whose emotions are kept "
                     "(default: starter_library.json beside the rig; 'none')");

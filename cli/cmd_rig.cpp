@@ -23,7 +23,7 @@ void add_rig_command(CLI::App& app, Report& report) {
     place->add_option("--unit", o->unit, "length unit of the mesh file: mm, cm, dm, m, in")->capture_default_str();
     place->add_option("--lip-line", o->lip_line, "file naming the closed vertex loop of the lip contact (0-based ids)")
         ->check(CLI::ExistingFile);
-    place->add_option("--id", o->id, "rig id (default: the mesh file's stem)");
+    place->add_option("--id", o->id, "rig id (default: the mesh file's stem)")->check(utf8_text());
     place->add_option("--jaw-max-deg", o->jaw_deg, "jaw angle at full contraction, degrees")
         ->capture_default_str()->check(CLI::Range(1.0, 45.0));
     place->callback([o, &report] {
@@ -31,7 +31,13 @@ void add_rig_command(CLI::App& app, Report& report) {
         const auto mesh = rig::read_mesh(o->mesh, unit);
         const auto lm = rig::read_landmarks(o->landmarks, mesh.vertex_count());
         rig::PlaceOptions po;
-        po.id = o->id.empty() ? std::filesystem::path(o->mesh).stem().string() : o->id;
+        // a stem that is not UTF-8 gives an id with \xNN for each such byte (the rig file then
+        // refuses the mesh path itself, naming mesh.path)
+        po.id = o->id;
+        if (po.id.empty()) {
+            po.id = std::filesystem::path(o->mesh).stem().string();
+            if (!is_utf8(po.id)) po.id = show_bytes(po.id);
+        }
         // Store the mesh path relative to the rig file so the pair can move together.
         const auto out_dir = std::filesystem::absolute(o->out).parent_path();
         po.mesh_path = std::filesystem::relative(std::filesystem::absolute(o->mesh), out_dir).string();

@@ -153,7 +153,7 @@ void add_say_command(CLI::App& app, Report& report) {
         AnimateArgs anim;
     };
     auto o = std::make_shared<Opts>();
-    cmd->add_option("text", o->text, "the text to say (UTF-8)")->required();
+    cmd->add_option("text", o->text, "the text to say (UTF-8)")->required()->check(utf8_text());
     cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC), or a glTF binary (.glb, the audio beside as .wav)");
     cmd->add_option("--voice", o->speech.voice, "espeak-ng voice")->capture_default_str();
     cmd->add_option("--rate", o->speech.rate_wpm, "speaking rate, words per minute")
@@ -232,7 +232,7 @@ void add_align_command(CLI::App& app, Report& report) {
     auto o = std::make_shared<Opts>();
     cmd->add_option("audio", o->audio, "speech: WAV, MP3, MP4, ... (anything FFmpeg decodes)")
         ->required();
-    cmd->add_option("--text", o->text, "what is said (without it: phone recognition)");
+    cmd->add_option("--text", o->text, "what is said (without it: phone recognition)")->check(utf8_text());
     cmd->add_option("-o,--output", o->out, "transcript to write: .lab (HTK, 100 ns) or .tsv (s)");
     cmd->add_option("--dictionary", o->dictionary, "CMU-format pronouncing dictionary")
         ->check(CLI::ExistingFile);
@@ -270,7 +270,7 @@ void add_sync_command(CLI::App& app, Report& report) {
     auto o = std::make_shared<Opts>();
     cmd->add_option("audio", o->audio, "speech: WAV, MP3, MP4, ... (anything FFmpeg decodes)")
         ->required();
-    cmd->add_option("--text", o->text, "what is said")->required();
+    cmd->add_option("--text", o->text, "what is said")->required()->check(utf8_text());
     cmd->add_option("-o,--output", o->out, "MP4 to write (H.264 + AAC), or a glTF binary (.glb, the audio beside as .wav)")->required();
     cmd->add_option("--transcript-out", o->transcript_out, "also write the alignment (.lab/.tsv)");
     cmd->add_option("--dictionary", o->dictionary, "CMU-format pronouncing dictionary")

@@ -15,6 +15,7 @@
 #include "rig/mouth_parts.h"
 #include "rig/measure.h"
 #include "rig/rig_io.h"
+#include "rig/vocab/utf8.h"
 
 namespace oris::cli {
 
@@ -54,6 +55,19 @@ int parse_viseme(const std::string& code);
 //! The subcommand group `name` of `app` (e.g. `oris eval`, `oris rig`), made on first use, so
 //! several cmd_*.cpp files can each add their subcommands to one group.
 CLI::App& subcommand_group(CLI::App& app, const std::string& name, const std::string& description);
+
+//! The check of a text option whose value goes on into outputs (--id, --text, --talker): UTF-8, what
+//! a JSON output and the speech tools can hold. A usage error (exit 2) naming the option and the
+//! bytes, before any work is done (an oris build used to capture every clip and then fail
+//! writing the report).
+inline CLI::Validator utf8_text() {
+    return CLI::Validator(
+        [](std::string& value) -> std::string {
+            if (is_utf8(value)) return {};
+            return "'" + show_bytes(value) + "' is not UTF-8 text";
+        },
+        "UTF-8", "UTF-8");
+}
 
 //! The folder with the bundled samples: $ORIS_SAMPLES, else the source tree's samples/.
 std::filesystem::path samples_dir();

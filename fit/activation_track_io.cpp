@@ -10,6 +10,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::fit {
 namespace {
@@ -83,6 +84,7 @@ void write_activation_track(const std::filesystem::path& path,
         frames.push_back(fj);
     }
     j["frames"] = frames;
+    jsonio::check_utf8(j, path.string());
     const std::string text = j.dump(1) + "\n";
     write_file_atomically(path, [&](std::ostream& os) { os << text; });
 }

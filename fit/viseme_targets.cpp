@@ -9,6 +9,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::fit {
 namespace {
@@ -174,6 +175,7 @@ void write_viseme_targets(const std::filesystem::path& path, const VisemeTargets
         targets[v.label] = e;
     }
     j["targets"] = targets;
+    jsonio::check_utf8(j, path.string());  // the sources are clips' paths
     const std::string text = j.dump(2) + "\n";
     write_file_atomically(path, [&](std::ostream& os) { os << text; });
 }

@@ -15,6 +15,7 @@
 #include "rig/eyelids.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::gltf {
 namespace {
@@ -437,6 +438,7 @@ GlbReport write_glb(const std::filesystem::path& path, const rig::RiggedFace& fa
     while (b.bin.size() % 4 != 0) b.bin.push_back(0);
     gltf["buffers"] = {{{"byteLength", b.bin.size()}}};
 
+    jsonio::check_utf8(gltf, path.string());  // target names may come from scans' file names
     std::string text = gltf.dump();
     while (text.size() % 4 != 0) text.push_back(' ');
     const std::uint32_t total = static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + b.bin.size());

@@ -9,6 +9,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::library {
 namespace {
@@ -310,6 +311,7 @@ std::string library_to_json(const VisemeLibrary& lib) {
     }
     j["emotions"] = emo;
     if (lib.build) j["build"] = build_to_json(*lib.build);
+    jsonio::check_utf8(j, "library");  // the rig id and the build's sources come from file names
     return j.dump(2) + "\n";
 }
 

@@ -21,6 +21,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/format.h"
+#include "rig/vocab/json_utf8.h"
 #include "speech/audio.h"
 #include "speech/phone_table.h"
 #include "speech/synth.h"
@@ -103,6 +104,11 @@ void write_speech_glb(const AnimateOutputs& outputs,
     }
     request.animation = anim;
     const fs::path wav = glb_audio_path(outputs.glb);
+    nlohmann::ordered_json extras = {{"fps", fps}, {"frames", frames.size()}};
+    if (outputs.audio) extras["audio"] = wav.filename().string();
+    // the viewer reads the audio's name back from the .glb: one JSON cannot hold is refused
+    // before the WAV is written
+    jsonio::check_utf8(extras, outputs.glb.string() + ": asset.extras");
     if (outputs.audio) {
         if (outputs.audio->file.empty()) {
             speech::write_wav(wav, outputs.audio->samples, outputs.audio->sample_rate);
@@ -111,8 +117,6 @@ void write_speech_glb(const AnimateOutputs& outputs,
             speech::write_wav(wav, pcm.int16, pcm.sample_rate);
         }
     }
-    nlohmann::ordered_json extras = {{"fps", fps}, {"frames", frames.size()}};
-    if (outputs.audio) extras["audio"] = wav.filename().string();
     request.asset_extras_json = extras.dump();
     gltf::write_glb(outputs.glb, face, request);
     written.push_back(outputs.glb.string());

@@ -13,6 +13,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::rig {
 namespace {
@@ -453,6 +454,7 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
                             {"lip", lip},
                             {"interior", interior},
                             {"eye", eye}};
+    jsonio::check_utf8(doc, path.string());  // the id and mesh path may come from a file name
     write_file_atomically(path, [&](std::ostream& out) {
         pretty(out, doc, 0);
         out << '\n';

@@ -13,6 +13,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 #include "rig/vocab/text.h"
 
 namespace oris {
@@ -109,6 +110,7 @@ void write_lip_track(const std::filesystem::path& path, const LipTrack& t) {
         frames.push_back(std::move(fj));
     }
     j["frames"] = std::move(frames);
+    jsonio::check_utf8(j, path.string());
     write_file_atomically(path, [&](std::ostream& out) { out << j.dump(1) << '\n'; });
 }
 

@@ -50,6 +50,43 @@ TEST(Cli, EverySubcommandHasHelp) {
     }
 }
 
+// File names and options that are not UTF-8 (Latin-1 bytes, valid in a Linux file name). The
+// --json summary holds the output's path with U+FFFD for the byte (it was std::terminate, exit 134,
+// after the rig had been written); a rig whose mesh path JSON cannot hold is refused naming
+// mesh.path, writing nothing; --id is checked as the option is parsed (exit 2).
+TEST(Cli, NamesThatAreNotUtf8) {
+    const std::string out = (work() / "r\xff.rig.json").string();
+    const auto json = oris("--json rig place --mesh " + kMpMesh + " --landmarks " + kMpLm + " -o " + out);
+    ASSERT_EQ(json.code, 0) << json.err;
+    EXPECT_TRUE(fs::exists(out)) << "the rig is written under the name given";
+    const auto doc = nlohmann::json::parse(json.out, nullptr, false);
+    ASSERT_FALSE(doc.is_discarded()) << json.out;
+    EXPECT_EQ(doc["ok"], true);
+    EXPECT_NE(doc["rig"].get<std::string>().find("r\xef\xbf\xbd.rig.json"), std::string::npos) << json.out;
+
+    const auto id = oris("rig place --mesh " + kMpMesh + " --landmarks " + kMpLm + " -o " +
+                         (work() / "id.rig.json").string() + " --id a\xff");
+    EXPECT_EQ(id.code, 2);
+    EXPECT_NE(id.err.find("--id"), std::string::npos) << id.err;
+    EXPECT_NE(id.err.find("'a\\xFF' is not UTF-8 text"), std::string::npos) << id.err;
+    EXPECT_FALSE(fs::exists(work() / "id.rig.json"));
+
+    const fs::path mesh = work() / "Jos\xe9.obj";
+    fs::copy_file(kMpMesh, mesh, fs::copy_options::overwrite_existing);
+    const fs::path rig = work() / "latin1.rig.json";
+    for (const std::string flag : {"", "--json "}) {
+        const auto r = oris(flag + "rig place --mesh " + mesh.string() + " --landmarks " + kMpLm + " -o " + rig.string());
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_NE(r.err.find(rig.string() + ": mesh.path: 'Jos\\xE9.obj' is not UTF-8 text"), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(rig));
+        if (!flag.empty()) {
+            const auto e = nlohmann::json::parse(r.out, nullptr, false);
+            ASSERT_FALSE(e.is_discarded()) << r.out;
+            EXPECT_EQ(e["ok"], false);
+        }
+    }
+}
+
 TEST(Cli, UsageErrorsExitWith2) {
     EXPECT_EQ(oris("").code, 2);
     EXPECT_EQ(oris("no-such-command").code, 2);

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 #include "rig/vocab/text.h"
 #include "rig/vocab/utf8.h"
 #include "support/message_of.h"
@@ -92,6 +93,38 @@ TEST(Text, Utf8IsWhatJsonCanHold) {
         EXPECT_FALSE(is_utf8(bad)) << bad;
         EXPECT_THROW((void)nlohmann::json(bad).dump(), nlohmann::json::type_error) << bad;
     }
+}
+
+// What a reader's message shows of a bad field: the UTF-8 as it is, each other byte and NUL as
+// \xNN (so the message is UTF-8 itself); and what is wrong with it.
+TEST(Text, ShowBytesAndTextDefect) {
+    EXPECT_EQ(show_bytes("Jos\xe9 \xc3\xa9"), "Jos\\xE9 \xc3\xa9");
+    EXPECT_EQ(show_bytes(std::string("a\0b", 3)), "a\\x00b");
+    EXPECT_EQ(show_bytes("\xe2\x82"), "\\xE2\\x82");  // a sequence cut short: byte by byte
+    const std::string long_bad(200, '\xff');
+    EXPECT_TRUE(is_utf8(show_bytes(long_bad)));
+    EXPECT_LT(show_bytes(long_bad).size(), 100u) << "cut after about 80 bytes";
+    EXPECT_EQ(text_defect("s1"), "");
+    EXPECT_EQ(text_defect("Jos\xe9"), "is not UTF-8 text ('Jos\\xE9')");
+    EXPECT_EQ(text_defect(std::string("a\0b", 3)), "holds a NUL byte ('a\\x00b')");
+}
+
+// The writers' check before dump(): the first string or key that is not UTF-8 is named by its
+// path in the document; a UTF-8 document (NUL included: JSON escapes it) passes.
+TEST(JsonIo, CheckUtf8NamesTheField) {
+    nlohmann::ordered_json j = {{"id", "s1"}, {"mesh", {{"path", "Jos\xe9.obj"}}}};
+    EXPECT_EQ(message_of([&] { jsonio::check_utf8(j, "r.json"); }),
+              "r.json: mesh.path: 'Jos\\xE9.obj' is not UTF-8 text; a JSON file holds UTF-8 only (rename the "
+              "file, or pass UTF-8)");
+    j = {{"sources", {"a.mpg", "b\xff.mpg"}}};
+    EXPECT_NE(message_of([&] { jsonio::check_utf8(j, "t.json"); }).find("t.json: sources[1]: 'b\\xFF.mpg'"),
+              std::string::npos);
+    j = {{"shapes", {{"jaw\xe9", 1}}}};
+    EXPECT_NE(message_of([&] { jsonio::check_utf8(j, "m.json"); }).find("m.json: shapes (a key): 'jaw\\xE9'"),
+              std::string::npos);
+    j = {{"id", std::string("a\0b", 3)}, {"x", {1, 2.5, nullptr, true}}, {"name", "Jos\xc3\xa9"}};
+    EXPECT_NO_THROW(jsonio::check_utf8(j, "ok.json"));
+    EXPECT_NO_THROW((void)j.dump());
 }
 
 }  // namespace

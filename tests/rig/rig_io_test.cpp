@@ -99,6 +99,31 @@ TEST(RigIoErrors, AFailedWriteKeepsTheOldFile) {
     EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 }
 
+// A rig placed on a mesh whose file name is not UTF-8 (a Latin-1 name): the rig file, JSON, cannot
+// hold its mesh path, which is read back to find the mesh. Refused naming the file and the field
+// before anything is written (it was a bare nlohmann type_error.316); the old file is kept.
+TEST(RigIoErrors, AMeshPathThatIsNotUtf8IsRefusedNamingTheField) {
+    const auto& f = test::face("mediapipe");
+    const auto path = tmp_dir() / "latin1.rig.json";
+    write_rig(path, f.rig());
+    const auto before = std::filesystem::file_size(path);
+    Rig r = f.rig();
+    r.mesh_path = "Jos\xe9.obj";
+    try {
+        write_rig(path, r);
+        ADD_FAILURE() << "accepted a mesh path that is not UTF-8";
+    } catch (const InvalidInput& e) {
+        EXPECT_NE(std::string(e.what()).find(path.string() + ": mesh.path: 'Jos\\xE9.obj' is not UTF-8 text"),
+                  std::string::npos)
+            << e.what();
+    }
+    EXPECT_EQ(std::filesystem::file_size(path), before);
+    r = f.rig();
+    r.id = "caf\xe9";
+    EXPECT_THROW(write_rig(path, r), InvalidInput);
+    EXPECT_EQ(std::filesystem::file_size(path), before);
+}
+
 }  // namespace
 }  // namespace oris::rig
 

@@ -8,6 +8,7 @@
 #include "speech/phonemes.h"
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/utf8.h"
 #include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
 #include "rig/vocab/format.h"
@@ -107,6 +108,11 @@ void check_times(const std::vector<Raw>& raws, const std::string& name) {
         const Raw& r = raws[i];
         check_limit(Limit::TranscriptSeconds, r.end, raw_where(name, r));
         check_limit(Limit::StringBytes, static_cast<double>(r.label.size()), raw_where(name, r) + ": label");
+        // labels go on into outputs (transcripts written back, JSON curves and reports) and into
+        // messages: every format's labels are held to UTF-8 without NUL here (a JSON format's
+        // parser refuses other bytes, but not an escaped \u0000)
+        if (const auto defect = text_defect(r.label); !defect.empty())
+            throw InvalidInput(raw_where(name, r) + ": label " + defect);
         if (r.start < 0) throw InvalidInput(raw_where(name, r) + ": negative start time");
         if (r.end < r.start)
             throw InvalidInput(raw_where(name, r) + ": end " + std::to_string(r.end) +

@@ -9,11 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "library/viseme_library.h"
 #include "rig/vocab/text.h"
 #include "speech/formats/formats.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/utf8.h"
 
 namespace oris::speech {
 namespace {
@@ -315,6 +317,54 @@ TEST(Transcript, HugeTimesEntriesAndDepthAreRefusedNamingTheFile) {
     const std::string many = parse("0 0.1 AA\n0.1 0.2 B\n0.2 0.3 AA\n", TranscriptFormat::Tsv);
     set_limit(Limit::TranscriptEntries, before);
     EXPECT_NE(many.find("x: entries of a transcript is 3, above the limit of 2"), std::string::npos) << many;
+}
+
+// Labels go on into outputs (transcripts written back, JSON curves, reports): every format's
+// labels must be UTF-8 without NUL, refused naming the file and line (the field for JSON) and
+// showing the bytes. A JSON format's own parser refuses a raw byte that is not UTF-8 (naming the
+// file); an escaped \u0000 parses, and is refused as a label.
+TEST(Transcript, ALabelThatIsNotUtf8OrHoldsANulIsRefusedNamingTheLine) {
+    const auto parse = [](const std::string& text, TranscriptFormat f) {
+        return error_of([&] { parse_transcript(text, "x", f); });
+    };
+    const std::string latin1 = "h\xe9";           // Latin-1 e acute
+    const std::string nul("a\0b", 3);
+    const std::string grid_head =
+        "File type = \"ooTextFile\"\nObject class = \"TextGrid\"\n\n0\n1\n<exists>\n1\n"
+        "\"IntervalTier\"\n\"phones\"\n0\n1\n2\n0\n0.5\n\"AA\"\n0.5\n1\n\"";
+    const struct {
+        TranscriptFormat format;
+        std::string text, want;
+    } cases[] = {
+        {TranscriptFormat::HtkLab, "0 1000000 sil\n1000000 3000000 " + latin1 + "\n", "x:2: label is not UTF-8 text ('h\\xE9')"},
+        {TranscriptFormat::HtkLab, "0 1000000 " + nul + "\n", "x:1: label holds a NUL byte ('a\\x00b')"},
+        {TranscriptFormat::GridAlign, "0 2500 sil\n2500 5000 " + latin1 + "\n", "x:2: label is not UTF-8 text"},
+        {TranscriptFormat::Tsv, "0 0.1 sil\n0.1 0.2 AA\n0.2 0.3 " + latin1 + "\n", "x:3: label is not UTF-8 text"},
+        {TranscriptFormat::Tsv, "0 0.1 " + nul + "\n", "x:1: label holds a NUL byte"},
+        {TranscriptFormat::RhubarbTsv, "0.0\tA\n0.5\t" + latin1 + "\n", "x:2: label is not UTF-8 text"},
+        {TranscriptFormat::TextGrid, grid_head + latin1 + "\"\n", "x:16: label is not UTF-8 text"},
+        {TranscriptFormat::MfaJson, R"({"tiers": {"phones": {"entries": [[0, 0.1, "AA"], [0.1, 0.2, "a\u0000b"]]}}})",
+         "x: tiers.phones.entries[1]: label holds a NUL byte"},
+        {TranscriptFormat::MfaJson, "{\"tiers\": {\"phones\": {\"entries\": [[0, 0.1, \"" + latin1 + "\"]]}}}",
+         "x: not valid JSON"},
+        {TranscriptFormat::RhubarbJson, R"({"mouthCues": [{"start": 0, "end": 1, "value": "A\u0000"}]})",
+         "x: mouthCues[0]: label holds a NUL byte"},
+        {TranscriptFormat::RhubarbJson, "{\"mouthCues\": [{\"start\": 0, \"end\": 1, \"value\": \"" + latin1 + "\"}]}",
+         "x: not valid JSON"},
+    };
+    for (const auto& c : cases) {
+        const std::string m = parse(c.text, c.format);
+        EXPECT_NE(m.find(c.want), std::string::npos) << c.want << "\n  got: " << m;
+        EXPECT_TRUE(is_utf8(m) || c.want == "x: not valid JSON") << "the message shows the bytes as \\xNN: " << m;
+    }
+    // read_transcript_labels (capture's word timing) holds its labels to the same
+    const fs::path f = fs::temp_directory_path() / ("oris-utf8-" + std::to_string(::getpid()) + ".align");
+    {
+        std::ofstream(f, std::ios::binary) << "0 2500 sil\n2500 5000 Jos\xe9\n";
+    }
+    const std::string m = error_of([&] { (void)read_transcript_labels(f); });
+    fs::remove(f);
+    EXPECT_NE(m.find(f.string() + ":2: label is not UTF-8 text ('Jos\\xE9')"), std::string::npos) << m;
 }
 
 TEST(Transcript, SilenceOnly) {

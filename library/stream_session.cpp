@@ -8,6 +8,7 @@
 #include "rig/vocab/format.h"
 #include "rig/vocab/limits.h"
 #include "rig/vocab/text.h"
+#include "rig/vocab/utf8.h"
 
 namespace oris::library {
 namespace {
@@ -62,7 +63,7 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
     nlohmann::json j;
     try {
         j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
+    } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for 1e400
         throw InvalidInput(at + ": not JSON (" + e.what() + ")");
     }
     if (!j.is_object()) throw InvalidInput(at + ": expected a JSON object");
@@ -86,7 +87,17 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
     for (const auto& [key, value] : j.items())
         if (key != "t" && key != "phone" && key != "viseme" && key != "emotion" && key != "weight" &&
             key != "weights" && key != "end" && key != "duration")
-            throw InvalidInput(at + ": unknown field \"" + key + "\"");
+            throw InvalidInput(at + ": unknown field \"" + show_bytes(key) + "\"");
+    // a field of another kind of event would be ignored: refused rather than dropped
+    const bool phone_like = j.contains("phone") || j.contains("viseme");
+    if (j.contains("weight") && !j.contains("emotion"))
+        throw InvalidInput(at + ": \"weight\" belongs to an \"emotion\" event (\"weights\" is a weight frame)");
+    if (j.contains("duration") && !phone_like)
+        throw InvalidInput(at + ": \"duration\" belongs to a \"phone\" or \"viseme\" event");
+    if (j.contains("end") && !is_end && !phone_like)
+        throw InvalidInput(at + ": \"end\" is true (the end of the input) or a phone's end time");
+    if (phone_like && j.contains("end") && j.contains("duration"))
+        throw InvalidInput(at + ": give a phone's \"end\" or its \"duration\", not both");
     try {
         if (is_end) {
             if (!j["end"].get<bool>()) throw InvalidInput("\"end\" must be true");
@@ -98,14 +109,14 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
                 const auto label = string_field(j, "phone", at);
                 auto c = speech::map_phone(label, session_.phone_set);
                 if (!c) c = speech::map_phone(to_lower_ascii(label), speech::PhoneSet::Dectalk);
-                if (!c) throw InvalidInput("\"" + label + "\" is not a phone (ARPAbet or a DECtalk code)");
+                if (!c) throw InvalidInput("\"" + show_bytes(label) + "\" is not a phone (ARPAbet or a DECtalk code)");
                 code = *c;
             } else {
                 const auto label = string_field(j, "viseme", at);
                 const int m = oculus_index(label);
                 code = m >= 0 ? oculus_phone(m) : viseme_index(to_lower_ascii(label));
                 if (code < 0)
-                    throw InvalidInput("\"" + label + "\" is not an Oculus viseme (viseme_PP, ...) or a DECtalk code");
+                    throw InvalidInput("\"" + show_bytes(label) + "\" is not an Oculus viseme (viseme_PP, ...) or a DECtalk code");
             }
             std::optional<double> end;
             if (j.contains("end")) end = number(j, "end", at);
@@ -124,7 +135,7 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
             const auto name = string_field(j, "emotion", at);
             const int e = emotion_index(to_lower_ascii(name));
             if (e < 0)
-                throw InvalidInput("\"" + name + "\" is not an emotion (sadness, fear, contempt, surprise, happiness, anger)");
+                throw InvalidInput("\"" + show_bytes(name) + "\" is not an emotion (sadness, fear, contempt, surprise, happiness, anger)");
             const double w = j.contains("weight") ? number(j, "weight", at) : 1.0;
             animator_.push_emotion(t, e, w);
         } else {
@@ -134,8 +145,8 @@ void StreamSession::line(std::string_view text, int number_, const std::string& 
             for (const auto& [name, value] : w.items()) {
                 const int i = session_.names.find(name);
                 if (i < 0)
-                    throw InvalidInput("weights: \"" + name + "\" is not a name of table " + session_.names.id);
-                if (!value.is_number()) throw InvalidInput("weights: \"" + name + "\" is not a number");
+                    throw InvalidInput("weights: \"" + show_bytes(name) + "\" is not a name of table " + session_.names.id);
+                if (!value.is_number()) throw InvalidInput("weights: \"" + show_bytes(name) + "\" is not a number");
                 values[static_cast<std::size_t>(i)] = value.get<double>();
             }
             animator_.push_weights(t, session_.names, values);

@@ -205,6 +205,52 @@ TEST(OrisStream, BadEventsNameTheLine) {
     EXPECT_NE(names.err.find("dectalk or oculus"), std::string::npos) << names.err;
 }
 
+// Event text that is not UTF-8 is refused by the JSON parser on its line; an escaped NUL parses
+// and names no phone, emotion or table name, and the message shows it as \x00 (not a raw NUL
+// byte on stderr). With --json the error is still a JSON document.
+TEST(OrisStream, EventTextThatIsNotUtf8OrHoldsANulNamesTheLine) {
+    const auto latin1 = stream("{\"t\": 0, \"phone\": \"sil\"}\n{\"t\": 0.1, \"phone\": \"h\xe9\"}\n");
+    EXPECT_EQ(latin1.code, 1);
+    EXPECT_NE(latin1.err.find("stdin:2: not JSON"), std::string::npos) << latin1.err;
+    const auto nul = stream("{\"t\": 0, \"phone\": \"a\\u0000a\"}\n");
+    EXPECT_EQ(nul.code, 1);
+    EXPECT_NE(nul.err.find("stdin:1: \"a\\x00a\" is not a phone"), std::string::npos) << nul.err;
+    const auto key = stream("{\"t\": 0, \"phone\": \"sil\", \"x\\u0000\": 1}\n");
+    EXPECT_NE(key.err.find("stdin:1: unknown field \"x\\x00\""), std::string::npos) << key.err;
+    const auto emotion = stream("{\"t\": 0, \"emotion\": \"joy\\u0000\"}\n");
+    EXPECT_NE(emotion.err.find("stdin:1: \"joy\\x00\" is not an emotion"), std::string::npos) << emotion.err;
+    const auto json = stream("{\"t\": 0, \"phone\": \"h\xe9\"}\n", "--json");
+    EXPECT_EQ(json.code, 1);
+    const auto doc = nlohmann::json::parse(json.out, nullptr, false);
+    ASSERT_FALSE(doc.is_discarded()) << json.out;
+    EXPECT_EQ(doc["ok"], false);
+    EXPECT_NE(doc["error"].get<std::string>().find("stdin:1: not JSON"), std::string::npos) << json.out;
+}
+
+// Found feeding the new fuzz_stream_events target by hand (its first 60-s run, 23,495 executions,
+// was clean; the inputs are kept in tests/data/fuzz/stream_events/): a number past a double
+// (1e400) made nlohmann-json throw out_of_range, which escaped bare with no line; a field of
+// another kind of event ("weight" on a phone, "end" on an emotion) or both "end" and "duration"
+// was silently dropped.
+TEST(OrisStream, NumbersPastADoubleAndFieldsOfAnotherEventAreRefusedNamingTheLine) {
+    const struct {
+        std::string events, want;
+    } cases[] = {
+        {"{\"t\": 0, \"phone\": \"sil\"}\n{\"t\": 1e400, \"phone\": \"aa\"}\n", "stdin:2: not JSON"},
+        {"{\"t\": 0, \"weights\": {\"viseme_aa\": 1e400}}\n", "stdin:1: not JSON"},
+        {"{\"t\": 0, \"phone\": \"aa\", \"weight\": 3}\n", "stdin:1: \"weight\" belongs to an \"emotion\" event"},
+        {"{\"t\": 0, \"emotion\": \"anger\", \"duration\": 1}\n", "stdin:1: \"duration\" belongs to a \"phone\""},
+        {"{\"t\": 0, \"emotion\": \"anger\", \"end\": 2}\n", "stdin:1: \"end\" is true"},
+        {"{\"t\": 0, \"phone\": \"aa\", \"end\": 0.5, \"duration\": 0.2}\n", "stdin:1: give a phone's \"end\" or its \"duration\""},
+    };
+    for (const auto& c : cases) {
+        const auto r = stream(c.events);
+        EXPECT_EQ(r.code, 1) << c.events;
+        EXPECT_NE(r.err.find(c.want), std::string::npos) << c.want << "\n" << r.err;
+        EXPECT_EQ(r.err.find("std::"), std::string::npos) << r.err;
+    }
+}
+
 // Weight frames in (an OVRLipSync-style producer) come back out on the same names.
 TEST(OrisStream, WeightFramesInWeightsOut) {
     const auto r = stream(

@@ -21,7 +21,7 @@ if(ORIS_FUZZ)
     mesh_obj mesh_ply mesh_off mesh_stl rig landmarks library targets lip_track_json
     activation_track emotion_track transcript_lab transcript_textgrid transcript_mfa
     transcript_rhubarb_tsv transcript_rhubarb_json transcript_align transcript_tsv mpeg_ps lip_line dictionary glb audio
-    set_option emotion_option manifest shape_map)
+    set_option emotion_option manifest shape_map stream_events)
   add_custom_target(oris_fuzzers)
   foreach(reader IN LISTS ORIS_FUZZ_READERS)
     add_executable(fuzz_${reader} fuzz_main.cpp)

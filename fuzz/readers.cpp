@@ -3,6 +3,7 @@
 
 #include "fuzz/readers.h"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <stdexcept>
@@ -17,6 +18,8 @@
 #include "fit/viseme_targets.h"
 #include "gltf/viewer.h"
 #include "library/animate.h"
+#include "library/starter.h"
+#include "library/stream_session.h"
 #include "library/viseme_library.h"
 #include "rig/landmarks.h"
 #include "rig/mesh.h"
@@ -24,6 +27,8 @@
 #include "rig/rig_io.h"
 #include "rig/track_io.h"
 #include "rig/vocab/errors.h"
+#include "rig/vocab/limits.h"
+#include "rig/vocab/text.h"
 #include "speech/audio.h"
 #include "speech/pronouncing_dictionary.h"
 #include "speech/transcript.h"
@@ -69,6 +74,39 @@ std::string manifest(const fs::path& p) {
     return p.string();
 }
 
+// The frames oris stream writes must be JSON (one object a line) whose numbers are all finite,
+// at t = n / fps in order. \throw std::logic_error describing a frame that is not.
+void check_frame(const std::string& line, long long n, double fps) {
+    const auto j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object() || !j.contains("t") || !j["t"].is_number())
+        throw std::logic_error("stream_events: frame " + std::to_string(n) + " is not a JSON object with \"t\": " +
+                               line.substr(0, 200));
+    if (std::abs(j["t"].get<double>() - static_cast<double>(n) / fps) > 1e-6)
+        throw std::logic_error("stream_events: frame " + std::to_string(n) + " out of order: " + line.substr(0, 200));
+    for (const char* group : {"weights", "channels"})
+        for (const auto& [name, v] : j.at(group).items())
+            if (!v.is_number() || !std::isfinite(v.get<double>()))
+                throw std::logic_error("stream_events: frame " + std::to_string(n) + ": " + group + "." + name +
+                                       " is not a finite number: " + line.substr(0, 200));
+}
+
+// oris stream's event lines (library/stream_session.h), read the way cmd_stream reads stdin (the
+// file's name standing for "stdin" in messages), with the bundled MediaPipe rig and library; the
+// frames it writes are checked (check_frame).
+std::string stream_events(const fs::path& p) {
+    static const library::VisemeLibrary lib =
+        library::read_library(fs::path(ORIS_SAMPLES_DIR) / "mediapipe" / "starter_library.json");
+    library::AnimateOptions ao;
+    ao.limits = library::rig_limits(sample_rig());
+    library::StreamSession session(lib, ao, {});
+    long long frames = 0;
+    const auto emit = [&](const std::string& line) { check_frame(line, frames++, ao.fps); };
+    std::ifstream in(p, std::ios::binary);
+    for_each_line(in, p.string(), [&](const std::string& line, int number) { session.line(line, number, p.string(), emit); });
+    session.end(emit);
+    return p.string();
+}
+
 using speech::TranscriptFormat;
 
 constexpr Reader kReaders[] = {
@@ -107,6 +145,7 @@ constexpr Reader kReaders[] = {
     {"manifest", ".tsv", manifest},
     {"shape_map", ".json",
      [](const fs::path& p) { (void)author::read_shape_map(p, sample_rig()); return p.string(); }},
+    {"stream_events", ".jsonl", stream_events},
     {"set_option", ".txt",
      [](const fs::path& p) {
          (void)cli::parse_set(contents(p), sample_rig());
@@ -134,7 +173,10 @@ const Reader* find_reader(std::string_view name) {
 void warm_up(const Reader& reader) {
     if (reader.name.starts_with("transcript_") || reader.name == "dictionary")
         (void)speech::PronouncingDictionary::cmu();
-    if (reader.name == "set_option" || reader.name == "shape_map") (void)sample_rig();
+    if (reader.name == "set_option" || reader.name == "shape_map" || reader.name == "stream_events") (void)sample_rig();
+    // an event at t makes t * fps frames, each computed: a few thousand (100 s at 30 fps) keep
+    // one input within the timeout; the limit's own check is what is fuzzed, not its size
+    if (reader.name == "stream_events") set_limit(Limit::VideoFrames, 3000);
 }
 
 Outcome feed(const Reader& reader, const fs::path& path) {

@@ -85,9 +85,13 @@ TEST(MouthParts, AssetHasEveryPartAndTheLandmarks) {
 // and the skin in front of the gums: its answers are the loops' over every triangle, to the bit
 // (no tolerance), at rest, with the jaw open, after a refit to moved triangles, and from points
 // on both sides of the surfaces.
+// The parity ray of signed_distance_to_parts (rig/mouth_parts.cpp): a tree along it counts the
+// same crossings.
+const glm::dvec3 kParityRay = glm::normalize(glm::dvec3(0.131, 0.217, 0.967));
+
 TEST(MouthParts, TheTriangleTreeAnswersExactlyAsTheLoopOverEveryTriangle) {
     using Tree = rig::detail::TriangleBvh;
-    const glm::dvec3 parity = glm::normalize(glm::dvec3(0.131, 0.217, 0.967));
+    const glm::dvec3 parity = kParityRay;
     int compared = 0, inside = 0;
     for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
@@ -207,26 +211,44 @@ TEST(MouthParts, NoLipOrSkinInsideTheTeethAtRestOrInAnyStarterViseme) {
 // more than a touch (kTongueContactMm, a fifth of a millimetre of soft contact), on every face.
 // /th dh dz/ came nearest: the tongue's blade clears the lower lip's inner surface by 0.39 mm on
 // MakeHuman and 0.20 mm on ICT (before the floor of the mouth stayed put for /th/ it pushed
-// 1.2 mm into it).
+// 1.2 mm into it). The signed distance is asked of a tree of the tongue's triangles
+// (rig/detail/triangle_bvh.h, refitted per viseme), whose answers are signed_distance_to_parts's
+// to the bit (TheTriangleTreeAnswersExactlyAsTheLoopOverEveryTriangle; checked again at each
+// viseme's deepest vertex).
 constexpr double kTongueContactMm = 0.2;
 TEST(MouthParts, NoLipOrSkinInsideTheTongueAtRestOrInAnyStarterViseme) {
+    using Tree = rig::detail::TriangleBvh;
     for (const auto& name : test::rig_face_names()) {
         SCOPED_TRACE(name);
         const auto& p = placed(name);
         const auto& rig = p.face->rig();
         const double radius = 0.6 * rig.face_scale_mm;  // the mouth's neighbourhood
+        auto tongue_of = [&](const std::vector<glm::dvec3>& posed) {
+            std::vector<Tree::Triangle> out;
+            for (const auto& t : p.parts.triangles)
+                if (p.parts.kind[static_cast<std::size_t>(t[0])] == rig::PartKind::LowerMouth)
+                    out.push_back({posed[static_cast<std::size_t>(t[0])], posed[static_cast<std::size_t>(t[1])],
+                                   posed[static_cast<std::size_t>(t[2])]});
+            return out;
+        };
+        Tree tree(tongue_of(p.parts.rest), kParityRay);
         for (int v = -1; v < kVisemeCount; ++v) {
             const Activations a = v < 0 ? Activations{} : p.starter.visemes[static_cast<std::size_t>(v)].contractions;
             const auto parts = rig::pose_mouth_parts(p.parts, *p.face->deformer, a, v < 0 ? rig::TongueActivations{} : tongue_posture(v));
+            tree.update(tongue_of(parts));
             const auto face = pose_face(p, v);
             double worst = 1e300;
             int at = -1;
             for (std::size_t i = 0; i < face.size(); ++i) {
                 const auto r = rig.labels.region[i];
                 if ((r != 0 && r != 1) || glm::length(face[i] - rig.orbicularis.centre) > radius) continue;
-                const double d = rig::signed_distance_to_parts(p.parts, parts, rig::PartKind::LowerMouth, face[i]);
+                const double near = tree.nearest_distance(face[i]);
+                const double d = tree.crossings(face[i]) % 2 == 1 ? -near : near;
                 if (d < worst) worst = d, at = static_cast<int>(i);
             }
+            ASSERT_GE(at, 0);
+            ASSERT_EQ(worst, rig::signed_distance_to_parts(p.parts, parts, rig::PartKind::LowerMouth,
+                                                           face[static_cast<std::size_t>(at)]));
             EXPECT_GE(worst, -kTongueContactMm) << (v < 0 ? std::string("rest") : std::string(kVisemeCodes[static_cast<std::size_t>(v)]))
                                   << ": face vertex " << at << " is " << -worst << " mm inside the tongue";
         }

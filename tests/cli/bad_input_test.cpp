@@ -254,6 +254,9 @@ std::vector<Case> cases() {
     animate("transcript MFA .json", "an entry of one number", file("mfa_short.json", R"({"tiers": {"phones": {"entries": [[0]]}}})"));
     animate("transcript Rhubarb .json", "a cue without a value", file("rhubarb.json", R"({"mouthCues": [{"start": 0, "end": 1}]})"), " --format rhubarb-json");
     animate("transcript Rhubarb .tsv", "an unknown mouth shape", file("rhubarb.tsv", "0.0\tA\n0.5\tQ\n"), " --format rhubarb-tsv");
+    animate("transcript .tsv", "a label that is not UTF-8 (Latin-1)", file("latin1.tsv", "0 0.1 sil\n0.1 0.3 h\xe9\n"));
+    animate("transcript MFA .json", "a label holding an escaped NUL",
+            file("mfa_nul.json", R"({"tiers": {"phones": {"entries": [[0, 0.1, "A\u0000A"]]}}})"));
     animate("transcript", "an unknown extension", file("t.xyz", "0 1 AA\n"));
     animate("transcript", "2 entries over --limit transcript-entries=1", kTranscript, " ");
     c.back().args = "--limit transcript-entries=1 " + c.back().args;
@@ -306,6 +309,14 @@ std::vector<Case> cases() {
                    R"({"format": "oris-shape-map", "version": 1, "shapes": {"x": {"risorius": 1, "risorius_l": "free"}}})"));
 
     // usage errors: exit 2, naming the option
+    // names that are not UTF-8: a mesh file's (the rig file cannot hold its path), --id
+    c.push_back({"mesh", "a file name that is not UTF-8 (Latin-1): the rig cannot hold its path",
+                 "rig place --mesh " + file("Jos\xe9.obj", slurp(kMesh)) + " --landmarks " + kLandmarks + " -o " + out +
+                     ".json",
+                 "mesh.path"});
+    c.push_back({"say text", "not UTF-8 (Latin-1)", "say h\xe9llo --rig " + kRig + " -o " + out + ".mp4", "text", 2});
+    c.push_back({"--id", "not UTF-8 (Latin-1)",
+                 "rig place --mesh " + kMesh + " --landmarks " + kLandmarks + " -o " + out + ".json --id caf\xe9", "--id", 2});
     c.push_back({"--limit", "unknown limit name", "--limit no-such=3 measure --rig " + kRig, "--limit", 2});
     c.push_back({"--width", "3 pixels", "pose --rig " + kRig + " -o " + out + ".png --width 3", "--width", 2});
     return c;

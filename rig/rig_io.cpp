@@ -240,6 +240,8 @@ Rig read_rig(const std::filesystem::path& path) {
     rig.id = root["id"].string();
     const Field mesh = root["mesh"];
     rig.mesh_path = mesh["path"].string();
+    // an escaped \u0000 parses, and the file system would open the name cut at it
+    if (rig.mesh_path.find('\0') != std::string::npos) mesh["path"].fail("holds a NUL byte ('" + show_bytes(rig.mesh_path) + "')");
     try {
         rig.unit = parse_unit(mesh["unit"].string());
     } catch (const InvalidInput& e) {

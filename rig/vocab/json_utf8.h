@@ -7,9 +7,8 @@
 
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "rig/vocab/errors.h"
+#include "rig/vocab/json_io.h"  // nlohmann-json, which only json_io.h of the vocabulary includes
 #include "rig/vocab/utf8.h"
 
 namespace oris::jsonio {

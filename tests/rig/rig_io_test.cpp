@@ -122,6 +122,16 @@ TEST(RigIoErrors, AMeshPathThatIsNotUtf8IsRefusedNamingTheField) {
     r.id = "caf\xe9";
     EXPECT_THROW(write_rig(path, r), InvalidInput);
     EXPECT_EQ(std::filesystem::file_size(path), before);
+    // read back: a mesh path holding an escaped NUL would open the name cut at it
+    auto doc = nlohmann::json::parse(std::ifstream(path));
+    doc["mesh"]["path"] = doc["mesh"]["path"].get<std::string>() + std::string("\0.bak", 5);
+    std::ofstream(tmp_dir() / "nul.rig.json") << doc.dump();
+    try {
+        (void)read_rig(tmp_dir() / "nul.rig.json");
+        ADD_FAILURE() << "accepted a mesh path holding a NUL byte";
+    } catch (const InvalidInput& e) {
+        EXPECT_NE(std::string(e.what()).find("mesh.path: holds a NUL byte"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

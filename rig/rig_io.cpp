@@ -13,6 +13,7 @@
 #include "rig/vocab/atomic_file.h"
 #include "rig/vocab/errors.h"
 #include "rig/vocab/json_io.h"
+#include "rig/vocab/json_utf8.h"
 
 namespace oris::rig {
 namespace {
@@ -239,6 +240,8 @@ Rig read_rig(const std::filesystem::path& path) {
     rig.id = root["id"].string();
     const Field mesh = root["mesh"];
     rig.mesh_path = mesh["path"].string();
+    // an escaped \u0000 parses, and the file system would open the name cut at it
+    if (rig.mesh_path.find('\0') != std::string::npos) mesh["path"].fail("holds a NUL byte ('" + show_bytes(rig.mesh_path) + "')");
     try {
         rig.unit = parse_unit(mesh["unit"].string());
     } catch (const InvalidInput& e) {
@@ -453,6 +456,7 @@ void write_rig(const std::filesystem::path& path, const Rig& rig) {
                             {"lip", lip},
                             {"interior", interior},
                             {"eye", eye}};
+    jsonio::check_utf8(doc, path.string());  // the id and mesh path may come from a file name
     write_file_atomically(path, [&](std::ostream& out) {
         pretty(out, doc, 0);
         out << '\n';

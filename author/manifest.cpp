@@ -34,12 +34,9 @@ std::vector<ClipSpec> read_manifest(const std::filesystem::path& path) {
         for (std::size_t i = 0; i < f.size() && i < 4; ++i) {
             // each field goes on into JSON outputs (the library's sources, the build report) and
             // the paths to the file system
-            if (!is_utf8(f[i]))
+            if (const auto defect = text_defect(f[i]); !defect.empty())
                 throw InvalidInput(path.string() + ":" + std::to_string(number) + ": field " + std::to_string(i + 1) +
-                                   " (" + kField[i] + ") is not UTF-8 text");
-            if (f[i].find('\0') != std::string::npos)
-                throw InvalidInput(path.string() + ":" + std::to_string(number) + ": field " + std::to_string(i + 1) +
-                                   " (" + kField[i] + ") holds a NUL byte");
+                                   " (" + kField[i] + ") " + defect);
         }
         if (f.size() > 4)
             throw InvalidInput(path.string() + ":" + std::to_string(number) + ": " + std::to_string(f.size()) +

@@ -176,7 +176,8 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                 }
         }
         std::vector<bool> keep;
-        std::vector<double> real_open, real_width;
+        std::vector<double>& real_open = rc.series.real_openness_mm;
+        std::vector<double> real_width;
         for (const auto& f : c.track->frames)
             if (f.valid) {
                 keep.push_back(f.time_s >= speech_from && f.time_s < speech_to);
@@ -191,7 +192,6 @@ ResynthReport evaluate_resynthesis(const rig::RiggedFace& face,
                 rc.series.phone.push_back(in == c.phones.end() ? std::string() : in->label);
                 rc.series.pause.push_back(in == c.phones.end() || speech::is_pause_label(in->label));
             }
-        rc.series.real_openness_mm = real_open;
         auto kept = [&](std::vector<double>& v) {
             std::size_t n = 0;
             for (std::size_t k = 0; k < v.size() && k < keep.size(); ++k)

@@ -103,6 +103,7 @@ void add_resynth(CLI::App& eval, Report& report) {
                                (o->speech_only ? "; speech frames only" : "") +
                                (o->library_from != "others" ? "; library from " + o->library_from + " clips" : "") + ")");
         report.lines.push_back("clip                        built: open  lag  width lag | starter: open  lag  width lag");
+        if (!o->plots.empty()) std::filesystem::create_directories(o->plots);
         ordered_json rows = ordered_json::array();
         for (const auto& c : r.clips) {
             const std::string name = std::filesystem::path(c.clip).filename().string();
@@ -114,10 +115,7 @@ void add_resynth(CLI::App& eval, Report& report) {
             std::string padded = name;
             padded.resize(std::max<std::size_t>(name.size(), 28), ' ');
             report.lines.push_back(padded + score_text(c.built) + " |        " + score_text(c.starter));
-            if (!o->plots.empty()) {
-                std::filesystem::create_directories(o->plots);
-                write_resynth_plot(o->plots, c);
-            }
+            if (!o->plots.empty()) write_resynth_plot(o->plots, c);
             const auto& sr = c.series;
             ordered_json pause = ordered_json::array();
             for (bool b : sr.pause) pause.push_back(b);
